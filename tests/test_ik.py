@@ -417,6 +417,118 @@ def test_reversed_arms(name):
 
 
 # ---------------------------------------------------------------------------------------------
+# three parallel axes (2, 3, 4) with axes 5 and 6 not intersecting: (q1, q5) from a quartic
+# ---------------------------------------------------------------------------------------------
+
+def three_parallel_arm(seed, a5=None):
+    """Standard DH, 6R: alpha2, alpha3 in {0, pi} (axes 2, 3, 4 parallel, possibly antiparallel),
+    alpha1, alpha4, alpha5 random with |alpha| in [0.3, pi - 0.3], every a in [0.05, 0.5] (a5 != 0:
+    axes 5 and 6 do not meet; or the given a5), d in [-0.4, 0.4], random theta offsets. Odd seeds get
+    a random base pose and a tool offset; limits random in [-7, -2.5] x [2.5, 7]."""
+    rng = np.random.default_rng(seed)
+
+    def twist():
+        return rng.choice([-1.0, 1.0]) * rng.uniform(0.3, np.pi - 0.3)
+
+    a = rng.uniform(0.05, 0.5, 6) * rng.choice([-1.0, 1.0], 6)
+    if a5 is not None:
+        a[4] = a5
+    alpha = np.r_[twist(), rng.choice([0.0, np.pi]), rng.choice([0.0, np.pi]), twist(), twist(), twist()]
+    d = rng.uniform(-0.4, 0.4, 6)
+    theta = rng.uniform(-np.pi, np.pi, 6)
+    lower, upper = -rng.uniform(2.5, 7, 6), rng.uniform(2.5, 7, 6)
+    base = tool = None
+    if seed % 2:
+        base, tool = np.eye(4), np.eye(4)
+        base[:3, :3], base[:3, 3] = _random_rotation(rng), rng.uniform(-0.3, 0.3, 3)
+        tool[:3, :3], tool[:3, 3] = _random_rotation(rng), rng.uniform(-0.1, 0.1, 3)
+    chain = Chain.from_dh(a, alpha, d, theta, "RRRRRR", convention="standard", base=base, tool=tool,
+                          lower=lower, upper=upper, name=f"three_parallel_{seed}")
+    dh = robots.DHTable(a, alpha, d, theta, "RRRRRR", "standard", base, tool)
+    return chain, reach_of(dh, lower, upper), dh
+
+
+THREE_PARALLEL_SEEDS = range(2000, 2040)
+
+
+@pytest.mark.parametrize("block", range(4))
+def test_three_parallel_random_arms(block):
+    """40 random arms with axes 2, 3, 4 parallel and axes 5, 6 skew, 2,000 random q each (every
+    fourth one reversed: axes 3, 4, 5 parallel): the properties of check_arm."""
+    for seed in THREE_PARALLEL_SEEDS[10 * block: 10 * (block + 1)]:
+        chain, reach, _ = three_parallel_arm(seed)
+        if seed % 4 == 3:
+            chain = reversed_arm(chain)
+        c = ik.classify(chain)
+        assert c.family == "three_parallel" and "intersect" not in c.name, (seed, c.name)
+        assert c.reversed == (seed % 4 == 3)
+        check_arm(f"three parallel (seed {seed})", chain, reach, np.random.default_rng(seed), 2000,
+                  "three parallel, skew 5-6 (40 arms)")
+
+
+def newton_solutions(chain, T, rng, starts):
+    """Solutions of fk(q) = T found by Newton's method on the space twist error from random
+    starts (numpy, the chain's Jacobian only): an independent lower bound on the solution set."""
+    found = []
+    for _ in range(starts):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        for _ in range(60):
+            F = chain.fk(q)
+            R = T[:3, :3] @ F[:3, :3].T
+            w = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+            dp = T[:3, 3] - F[:3, 3]
+            if max(np.linalg.norm(w), np.linalg.norm(dp)) < 1e-13:
+                found.append(wrap(q))
+                break
+            V = np.r_[w, dp - np.cross(w, F[:3, 3])]
+            step = np.linalg.lstsq(chain.jacobian_space(q), V, rcond=None)[0]
+            q = q + step * min(1.0, 0.5 / max(np.abs(step).max(), 1e-300))
+    return found
+
+
+def test_three_parallel_complete_against_newton():
+    """Every solution that multi-start Newton finds is among the closed-form ones (no branch is
+    missed), for arms whose poses have 6 or 8 solutions."""
+    rng = np.random.default_rng(5)
+    checked = 0
+    for seed in list(THREE_PARALLEL_SEEDS)[:8]:
+        chain, reach, _ = three_parallel_arm(seed)
+        solver = ik.Solver(chain)
+        for _ in range(3):
+            T = chain.fk(rng.uniform(-np.pi, np.pi, 6))
+            sols, _ = solver.solve(T, None, False)
+            for qn in newton_solutions(chain, T, rng, 150):
+                assert np.abs(wrap(sols - qn)).max(1).min() < 1e-8, \
+                    f"seed {seed}: Newton found {qn}, not among the {len(sols)} closed-form solutions"
+                checked += 1
+    assert checked > 100
+
+
+@pytest.mark.parametrize("a5", [1e-3, 1e-6, 3e-8, 2e-9, 1e-10])
+def test_three_parallel_nearly_intersecting(a5):
+    """Axes 5 and 6 almost meeting, above the 1e-9 classification tolerance (reach ~ 3 m) or within
+    it (2e-9, 1e-10: classified as meeting): every solution is still found and FK-verified."""
+    chain, reach, _ = three_parallel_arm(2100, a5=a5)
+    assert ("intersect" in ik.classify(chain).name) == (a5 / reach < 1e-9)
+    check_arm(f"three parallel, a5 = {a5}", chain, reach, np.random.default_rng(3), 2000)
+
+
+@pytest.mark.parametrize("name,param,eps", [(n, p, e) for n in ("puma560", "ur5") for p in ("a4", "alpha2", "alpha4")
+                                             for e in (1e-11, 3e-10)])
+def test_geometry_within_the_tolerance(name, param, eps):
+    """An arm only within the 1e-9 classification tolerance of its family (a wrist offset, axes 2-3
+    or 4-5 off by eps): still classified so, and its solutions are exact for the actual geometry
+    (FK-verified to 1e-10, q recovered), not for the idealised one."""
+    dh = robots.dh_table(name)
+    a, alpha = dh.a.copy(), dh.alpha.copy()
+    {"a4": a, "alpha2": alpha, "alpha4": alpha}[param][1 if param == "alpha2" else 3] += eps
+    chain = Chain.from_dh(a, alpha, dh.d, dh.theta_offset, dh.joint_types, convention=dh.convention,
+                          base=dh.base, tool=dh.tool)
+    assert ik.classify(chain).family == CLOSED_FORM_FAMILY[name]
+    check_arm(f"{name}, {param} + {eps}", chain, catalogue_reach(name), np.random.default_rng(3), 1000)
+
+
+# ---------------------------------------------------------------------------------------------
 # the three Aydın–Kucuk arms against the paper's joint formulas (test 3)
 # ---------------------------------------------------------------------------------------------
 #
@@ -615,14 +727,25 @@ def test_aydin_kucuk_papers_formulas(name, paper, dims):
 # ---------------------------------------------------------------------------------------------
 
 PIEPER_SINGULAR = ("RRR", 4244)   # a generic Pieper arm that can put its wrist centre on axis 1
-SINGULAR_ARMS = ["puma560", "kuka_kr16", "ur5", "pieper"]
+SINGULAR_ARMS = ["puma560", "kuka_kr16", "ur5", "ur5_offset", "pieper"]
+THREE_PARALLEL_ARMS = ("ur5", "ur5_offset")  # ur5_offset: a UR5 with axes 5 and 6 0.03 m apart
 
 
 def singular_arm(name):
-    """(chain, DH table, reach) of a catalogue arm or of the Pieper arm PIEPER_SINGULAR."""
+    """(chain, DH table, reach) of a catalogue arm, of the Pieper arm PIEPER_SINGULAR, or of the
+    UR5 with a 0.03 m offset a5 between axes 5 and 6 (three parallel axes, no intersecting pair)."""
     if name == "pieper":
         chain, reach, dh = pieper_arm(PIEPER_SINGULAR[1], PIEPER_SINGULAR[0])
         return chain, dh, reach
+    if name == "ur5_offset":
+        dh = robots.dh_table("ur5")
+        a = dh.a.copy()
+        a[4] = 0.03
+        dh = dh._replace(a=a)
+        src = robots.get("ur5")
+        chain = Chain.from_dh(dh.a, dh.alpha, dh.d, dh.theta_offset, dh.joint_types, convention=dh.convention,
+                              lower=src.lower, upper=src.upper)
+        return chain, dh, reach_of(dh, chain.lower, chain.upper)
     chain = robots.get(name)
     return chain, robots.dh_table(name), catalogue_reach(name)
 
@@ -649,13 +772,6 @@ def assert_valid(chain, reach, sols, T):
     assert pe.max() <= POS_TOL * reach and re.max() <= ROT_TOL
 
 
-def nearest_point_of_lines(p, a, r, b):
-    """The point of line (p, a) nearest to line (r, b)."""
-    d, ab = r - p, a @ b
-    s = (d @ a - ab * (d @ b)) / (1 - ab * ab)
-    return p + s * a
-
-
 def singular_q(chain, rng):
     """Random q inside the limits and inside (-pi, pi) (so limits=False returns it unwrapped)."""
     lo, hi = np.maximum(chain.lower, -np.pi + 0.1), np.minimum(chain.upper, np.pi - 0.1)
@@ -671,7 +787,7 @@ def test_wrist_singular(name):
     chain, dh, reach = singular_arm(name)
     rev = revolute_mask(chain)
     solver = ik.Solver(chain)
-    spherical = name != "ur5"
+    spherical = name not in THREE_PARALLEL_ARMS
     off5 = dh.theta_offset[4]
     rng = np.random.default_rng(11)
     for trial in range(20):
@@ -696,13 +812,12 @@ def test_wrist_singular(name):
             else:
                 # UR: theta4 = q_ref[3] (else 0) unless the planar joints 2, 3 cannot reach with it;
                 # then the nearest reachable theta4, at the reach boundary of the planar 2R chain:
-                # axes 2, 3 and the wrist point (axes 5 and 6 meet) are collinear seen along axis 2
+                # axes 2, 3 and 6 (now parallel to them) are collinear seen along axis 2
                 for sol in sols[wrist][~chosen]:
                     S = chain.screws(sol)
                     pts = [np.cross(S[i, :3], S[i, 3:]) for i in range(6)]  # points on the axes
                     n = S[1, :3]
-                    w56 = nearest_point_of_lines(pts[4], S[4, :3], pts[5], S[5, :3])
-                    u, v = pts[2] - pts[1], w56 - pts[2]
+                    u, v = pts[2] - pts[1], pts[5] - pts[2]
                     u, v = u - (u @ n) * n, v - (v @ n) * n
                     assert abs(n @ np.cross(u, v)) <= 1e-6 * np.linalg.norm(u) * np.linalg.norm(v), \
                         "a theta4 other than q_ref[3] is only taken at the planar reach boundary"
@@ -733,7 +848,7 @@ def stretched_q(dh, q, name):
             qq = q.copy()
             qq[2] = q3
             ax, wc, frames = axes(dh, qq)
-            x = frames[2][:3, 3] if name == "ur5" else wc
+            x = frames[2][:3, 3] if name in THREE_PARALLEL_ARMS else wc
             z1, o1 = ax[1]
             v = x - o1
             v = v - (v @ z1) * z1
@@ -1022,13 +1137,14 @@ def test_general_6r_has_no_closed_form():
 # regressions found in review
 # ---------------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("name", ["ur5", "ur10"])
+@pytest.mark.parametrize("name", ["ur5", "ur10", "ur5_offset"])
 def test_ur_nearly_wrist_singular_poses_are_solved(name):
     """q5 within 1e-13 .. 1e-6 of the wrist singularity: solutions exist, reproduce the pose and
     contain q (the haversine form of the q5 equation keeps such tiny angles accurate) up to the
     problem's own conditioning: the smallest singular value of J is about |q5| times a link length,
-    so joints computed to ~1e-13 are fixed by the pose only to about 1e-12 / |q5|."""
-    chain = robots.get(name)
+    so joints computed to ~1e-13 are fixed by the pose only to about 1e-12 / |q5|. (ur5_offset, its
+    axes 5 and 6 apart, is solved by the quartic instead.)"""
+    chain, _, reach = singular_arm(name)
     solver = ik.Solver(chain)
     rng = np.random.default_rng(5)
     for _ in range(300):
@@ -1037,9 +1153,15 @@ def test_ur_nearly_wrist_singular_poses_are_solved(name):
         T = chain.fk(q)
         sols, _ = solver.solve(T, None, False)
         assert len(sols) >= 1, q
-        assert_valid(chain, catalogue_reach(name), sols, T)
-        if abs(q[4]) > 1e-11:  # below, the pose is singular to 1e-12 and a representative is returned
-            assert np.abs(wrap(sols - q)).max(1).min() < 1e-6 + 1e-12 / abs(q[4]), q
+        assert_valid(chain, reach, sols, T)
+        # below, the pose is singular to within the 1e-10 check and a representative is returned
+        if name == "ur5_offset":
+            # the quartic's roots there are polished by bisection (q5 snaps onto the singularity
+            # within 1e-10); q is fixed by the pose only to about 1e-10 / sigma_min(J)
+            tol = 1e-6 + POS_TOL / sigma_min(chain, q, reach) if abs(q[4]) > 1e-9 else np.inf
+        else:  # the haversine form resolves q5 down to 1e-11
+            tol = 1e-6 + 1e-12 / abs(q[4]) if abs(q[4]) > 1e-11 else np.inf
+        assert np.abs(wrap(sols - q)).max(1).min() < tol, q
 
 
 def test_half_infinite_and_wide_limits():

@@ -8,12 +8,14 @@ Families (``classify(chain)``):
   (companion-matrix eigenvalues, Newton-polished); the wrist angles of an Euler wrist (axis 5
   perpendicular to 4 and 6) from the quaternion of the remaining rotation (Aydın–Kucuk eqs.
   42–44), those of an oblique wrist from subproblems 2 and 1.
-* ``three_parallel`` — axes 2, 3, 4 parallel and axes 5, 6 intersecting (UR-type arms), by
-  subproblems: q1, q5, q6, then the planar joints 2, 3, 4.
+* ``three_parallel`` — axes 2, 3, 4 parallel. With axes 5, 6 intersecting (UR-type arms) by
+  subproblems: q1, q5, q6, then the planar joints 2, 3, 4; with axes 5, 6 skew, (q1, q5) from a
+  trigonometric quartic (two equations linear in their cosines and sines), then the same.
 
-A chain whose family shows only from the tool side (a wrist at the base, axes 3, 4, 5 parallel
-with axes 1, 2 intersecting) is classified with ``reversed = True`` and solved through its
-reversed chain (joints 6 … 1) for T⁻¹.
+A chain whose family shows only from the tool side (a wrist at the base, axes 3, 4, 5 parallel)
+is classified with ``reversed = True`` and solved through its reversed chain (joints 6 … 1) for
+T⁻¹. Geometry within the 1e-9 tolerance of a family but not exactly in it is solved with every
+branch Newton-refined on the actual chain.
 
 Every returned solution is FK-verified: position within 1e-10 of the arm's reach, rotation within
 1e-10 rad. With ``limits=True`` revolute angles are wrapped into the chain's limits and every 2π

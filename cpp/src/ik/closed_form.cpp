@@ -84,6 +84,81 @@ int solve_poly3(JointType t, const Poly3& e, Var* roots) noexcept {
   return n;
 }
 
+/// t += s·p·q for p, q in (1, cos u, sin u), with t in the trigonometric basis
+/// (1, cos u, sin u, cos 2u, sin 2u).
+void add_trig_product(const Poly3& p, const Poly3& q, double* t, double s) noexcept {
+  t[0] += s * (p.c[0] * q.c[0] + 0.5 * (p.c[1] * q.c[1] + p.c[2] * q.c[2]));
+  t[1] += s * (p.c[0] * q.c[1] + p.c[1] * q.c[0]);
+  t[2] += s * (p.c[0] * q.c[2] + p.c[2] * q.c[0]);
+  t[3] += s * 0.5 * (p.c[1] * q.c[1] - p.c[2] * q.c[2]);
+  t[4] += s * 0.5 * (p.c[1] * q.c[2] + p.c[2] * q.c[1]);
+}
+
+/// Roots u of t0 + t1 cos u + t2 sin u + t3 cos 2u + t4 sin 2u = 0 (at most 4): a quartic in
+/// tan((u − u0)/2), u0 chosen so that u0 + π (where the tangent is infinite) is far from a root;
+/// clustered roots are marked tangent.
+int trig_quartic_roots(const double* t, Var* roots) noexcept {
+  auto F = [&](double u) {
+    return t[0] + t[1] * std::cos(u) + t[2] * std::sin(u) + t[3] * std::cos(2 * u) + t[4] * std::sin(2 * u);
+  };
+  double u0 = 0.0, best = -1.0;
+  for (int k = 0; k < 6; ++k) {
+    const double cand = k * M_PI / 3.0;
+    const double v = std::abs(F(cand + M_PI));
+    if (v > best) best = v, u0 = cand;
+  }
+  const double c1 = std::cos(u0), s1 = std::sin(u0), c2 = std::cos(2 * u0), s2 = std::sin(2 * u0);
+  const double A0 = t[0], A1 = t[1] * c1 + t[2] * s1, B1 = -t[1] * s1 + t[2] * c1;
+  const double A2 = t[3] * c2 + t[4] * s2, B2 = -t[3] * s2 + t[4] * c2;
+  const double poly[5] = {A0 + A1 + A2, 2 * B1 + 4 * B2, 2 * A0 - 6 * A2, 2 * B1 - 4 * B2, A0 - A1 + A2};
+  double tr[4];
+  bool clustered[4];
+  const int nr = poly::real_roots(poly, 4, tr, 1e-6, clustered);
+  for (int k = 0; k < nr; ++k) {  // u = u0 + 2 atan t
+    const double den = 1.0 + tr[k] * tr[k], cv = (1.0 - tr[k] * tr[k]) / den, sv = 2.0 * tr[k] / den;
+    const double cu = cv * c1 - sv * s1, su = sv * c1 + cv * s1;
+    roots[k] = {std::atan2(su, cu), cu, su, clustered[k]};
+  }
+  return nr;
+}
+
+/// Subproblem 6, two equations linear in the cosines and sines of two angles:
+/// L_k(u) = R_k(v), k = 0, 1 (Poly3 in (1, cos, sin)). The side whose 2×2 (cos, sin) block is the
+/// better conditioned (rows of [L R] scaled to unit length) is solved for linearly in terms of the
+/// other angle, and cos² + sin² = 1 on it is a trigonometric quartic in that angle; so the roots
+/// stay simple when one equation hardly depends on one angle. Writes ≤ 4 pairs (u, v).
+int solve_sp6(const Poly3* L, const Poly3* R, Var* u, Var* v) noexcept {
+  double norm[2];
+  for (int k = 0; k < 2; ++k)
+    norm[k] = std::sqrt(L[k].c[1] * L[k].c[1] + L[k].c[2] * L[k].c[2] + R[k].c[1] * R[k].c[1] + R[k].c[2] * R[k].c[2]);
+  auto det = [](const Poly3* P) { return P[0].c[1] * P[1].c[2] - P[0].c[2] * P[1].c[1]; };
+  const bool solve_v = std::abs(det(R)) >= std::abs(det(L));  // the row scales cancel in the comparison
+  const Poly3* F = solve_v ? L : R;  // the side of the quartic's angle
+  const Poly3* E = solve_v ? R : L;  // the side solved for linearly
+  const double D = det(E);
+  if (std::abs(D) <= 1e-14 * norm[0] * norm[1]) return 0;
+  // (cos, sin) of E's angle: E_blk⁻¹ (F_k − E_k0), as Poly3 in F's angle
+  Poly3 y[2];
+  for (int j = 0; j < 3; ++j) {
+    const double f0 = F[0].c[j] - (j == 0 ? E[0].c[0] : 0.0), f1 = F[1].c[j] - (j == 0 ? E[1].c[0] : 0.0);
+    y[0].c[j] = (E[1].c[2] * f0 - E[0].c[2] * f1) / D;
+    y[1].c[j] = (E[0].c[1] * f1 - E[1].c[1] * f0) / D;
+  }
+  double t[5] = {-1.0, 0.0, 0.0, 0.0, 0.0};
+  add_trig_product(y[0], y[0], t, 1.0);
+  add_trig_product(y[1], y[1], t, 1.0);
+  Var roots[4];
+  const int nr = trig_quartic_roots(t, roots);
+  for (int k = 0; k < nr; ++k) {
+    const double c = y[0].at(JointType::Revolute, roots[k]), s = y[1].at(JointType::Revolute, roots[k]);
+    const double nn = std::sqrt(c * c + s * s);
+    const Var other{std::atan2(s, c), c / nn, s / nn, roots[k].tangent};
+    u[k] = solve_v ? roots[k] : other;
+    v[k] = solve_v ? other : roots[k];
+  }
+  return nr;
+}
+
 /// Half-angle quaternion [cos(q/2); sin(q/2) a] from cos q and sin q, q ∈ (−π, π] (no trigonometry).
 Vec4 half_angle_quat(const Vec3& a, double c, double s) noexcept {
   double ch, sh;
@@ -206,8 +281,11 @@ Chain reversed_chain(const Chain& chain) {
 
 namespace {
 
-Classification classify_direct(const Chain& chain, double tol) {
+// *cost ranks the solvers, cheapest first (0 spherical wrist, 1 UR type, 2 three parallel, 3 none),
+// to choose between a chain's family and its reversed chain's.
+Classification classify_direct(const Chain& chain, double tol, int* cost) {
   Classification c;
+  *cost = 3;
   if (chain.dof() != 6) {
     c.name = "none";
     c.detail = "closed-form IK needs 6 joints, this chain has " + std::to_string(chain.dof());
@@ -222,6 +300,7 @@ Classification classify_direct(const Chain& chain, double tol) {
     const std::string pos = types_of(chain, 0, 3);
     const bool oblique = std::abs(ax[3].a.dot(ax[4].a)) > tol || std::abs(ax[4].a.dot(ax[5].a)) > tol;
     c.family = Family::SphericalWrist;
+    *cost = 0;
     c.name = std::string(oblique ? "oblique spherical wrist, " : "spherical wrist, ") + pos + " positioning";
     std::string d = oblique ? "axes 4, 5, 6 meet in a point, axis 5 not perpendicular to 4 and 6 (wrist by "
                               "subproblems 2 and 1)"
@@ -239,26 +318,35 @@ Classification classify_direct(const Chain& chain, double tol) {
   }
   const bool par = types_of(chain, 0, 6) == "RRRRRR" && parallel(ax[1].a, ax[2].a, tol) &&
                    parallel(ax[1].a, ax[3].a, tol) && !parallel(ax[0].a, ax[1].a, tol) &&
-                   !parallel(ax[4].a, ax[5].a, tol) && line_distance(ax[4], ax[5]) <= tol;
+                   !parallel(ax[3].a, ax[4].a, tol) && !parallel(ax[4].a, ax[5].a, tol);
   if (par) {
     c.family = Family::ThreeParallel;
-    c.name = "three parallel axes (2, 3, 4), axes 5 and 6 intersect";
-    c.detail = "UR-type arm: solved by subproblems (q1, q5, q6, then the planar 2, 3, 4)";
+    *cost = 2;
+    if (line_distance(ax[4], ax[5]) <= tol) {
+      *cost = 1;
+      c.name = "three parallel axes (2, 3, 4), axes 5 and 6 intersect";
+      c.detail = "UR-type arm: solved by subproblems (q1, q5, q6, then the planar 2, 3, 4)";
+    } else {
+      c.name = "three parallel axes (2, 3, 4)";
+      c.detail = "axes 5 and 6 do not intersect: q1 and q5 from a quartic (two equations linear in the cosines "
+                 "and sines of q1 and q5), then q6 and the planar 2, 3, 4 by subproblems";
+    }
     return c;
   }
   c.name = "none";
-  c.detail = "no closed-form family: axes 4, 5, 6 do not meet in a point and axes 2, 3, 4 are not "
-             "parallel with axes 5, 6 intersecting; use the general 6R solver (not yet available)";
+  c.detail = "no closed-form family: axes 4, 5, 6 do not meet in a point and no three consecutive axes 2, 3, 4 "
+             "(or 3, 4, 5) are parallel; use the general 6R solver (not yet available)";
   return c;
 }
 
 }  // namespace
 
 Classification classify(const Chain& chain, double tol) {
-  Classification c = classify_direct(chain, tol);
-  if (c.family != Family::None || chain.dof() != 6) return c;
-  Classification r = classify_direct(reversed_chain(chain), tol);
-  if (r.family == Family::None) return c;
+  int cost, cost_r;
+  Classification c = classify_direct(chain, tol, &cost);
+  if (cost == 0 || chain.dof() != 6) return c;
+  Classification r = classify_direct(reversed_chain(chain), tol, &cost_r);
+  if (cost_r >= cost) return c;
   r.name += ", base and tool swapped";
   r.detail = "the reversed chain (joints 6 … 1, from the tool to the base) has it: " + r.detail;
   r.reversed = true;
@@ -337,6 +425,7 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
       mu_[m] = -(f_[o2][1] * f_[m][1] + f_[o2][2] * f_[m][2]) / (nm * nm);
     }
     oblique_wrist_ = class_.name.rfind("oblique", 0) == 0;
+    defect_ = oblique_wrist_ ? dist : std::max({dist, std::abs(ax_[3].a.dot(ax_[4].a)), std::abs(ax_[4].a.dot(ax_[5].a))});
     // wrist frame W: z = a4, y = a5, and a6 = Ry(β) z (orthogonal wrist)
     const Vec3 z = ax_[3].a, y = (ax_[4].a - ax_[4].a.dot(z) * z).normalized(), x = y.cross(z);
     Mat3 W;
@@ -347,15 +436,33 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
     wrist_beta_ = lie::quat_mul(qW, Vec4(std::cos(0.5 * beta_), 0.0, std::sin(0.5 * beta_), 0.0));
     home_conj_ = lie::quat_conj(lie::quat_from_matrix(chain.home().topLeftCorner<3, 3>()));
   } else {
-    c56_ = nearest_point(ax_[4], ax_[5]);
-    e_dir_[0] = perpendicular(ax_[1].a);
     const Vec3 n = ax_[1].a, a5 = ax_[4].a, a6 = ax_[5].a;
-    const double a5n = std::atan2(a5.cross(n).norm(), a5.dot(n)), a56 = std::atan2(a5.cross(a6).norm(), a5.dot(a6));
-    const double h = std::sin(0.5 * (a5n - a56));
-    hav_offset_ = h * h;
-    hav_scale_ = std::sin(a5n) * std::sin(a56);
-    const double t50 = rotation_angle(a5, a6, n);
-    q50_ = {t50, std::cos(t50), std::sin(t50)};
+    p6_ = nearest_point(ax_[5], ax_[4]);
+    // the UR subproblems when axes 5 and 6 meet up to rounding; the quartic (exact for any distance)
+    // when they only do so to the classification's tolerance
+    intersect56_ = line_distance(ax_[4], ax_[5]) <= 1e-13;
+    defect_ = std::max(n.cross(ax_[2].a).norm(), n.cross(ax_[3].a).norm());
+    e_dir_[0] = perpendicular(n);
+    if (intersect56_) {
+      const double a5n = std::atan2(a5.cross(n).norm(), a5.dot(n)), a56 = std::atan2(a5.cross(a6).norm(), a5.dot(a6));
+      const double h = std::sin(0.5 * (a5n - a56));
+      hav_offset_ = h * h;
+      hav_scale_ = std::sin(a5n) * std::sin(a56);
+      const double t50 = rotation_angle(a5, a6, n);
+      q50_ = {t50, std::cos(t50), std::sin(t50)};
+    } else {
+      // n·exp(q5 S5) p6 and n·R5 a6 in (1, cos q5, sin q5); their (cos, sin) block is regular,
+      // |det| = |n × a5|² sin α56 times the distance of axes 5 and 6 (p6: the foot of their common
+      // perpendicular on axis 6)
+      const Orbit o5 = orbit(ax_[4], p6_), v5 = orbit(Axis{JointType::Revolute, a5, Vec3::Zero()}, a6);
+      const Orbit* o[2] = {&o5, &v5};
+      for (int k = 0; k < 2; ++k) eq5_[k][0] = n.dot(o[k]->o0), eq5_[k][1] = n.dot(o[k]->o1), eq5_[k][2] = n.dot(o[k]->o2);
+      for (double sign : {1.0, -1.0}) {  // the q5 that turn a6 onto ±n, where the geometry allows
+        const double t = rotation_angle(a5, a6, sign * n);
+        const Vec3 r = v5.at(revolute(t));
+        if ((r - sign * n).norm() <= 1e-12) align_sign_[nalign_] = sign, align_q5_[nalign_++] = t;
+      }
+    }
   }
 }
 
@@ -510,38 +617,9 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
       Var roots[4];
       int nr = 0;
       if (j3.type == JointType::Revolute) {
-        // trig form A0 + A1 cos u + B1 sin u + A2 cos 2u + B2 sin 2u
-        auto mul = [](const Poly3& p, const Poly3& q, double* t, double s) {
-          t[0] += s * (p.c[0] * q.c[0] + 0.5 * (p.c[1] * q.c[1] + p.c[2] * q.c[2]));
-          t[1] += s * (p.c[0] * q.c[1] + p.c[1] * q.c[0]);
-          t[2] += s * (p.c[0] * q.c[2] + p.c[2] * q.c[0]);
-          t[3] += s * 0.5 * (p.c[1] * q.c[1] - p.c[2] * q.c[2]);
-          t[4] += s * 0.5 * (p.c[1] * q.c[2] + p.c[2] * q.c[1]);
-        };
         double t[5] = {0, 0, 0, 0, 0};
-        constraint(mul, t);
-        auto F = [&](double u) {
-          return t[0] + t[1] * std::cos(u) + t[2] * std::sin(u) + t[3] * std::cos(2 * u) + t[4] * std::sin(2 * u);
-        };
-        // tan-half-angle about u0, chosen so that u0 + π (t → ∞) is far from a root
-        double u0 = 0.0, best = -1.0;
-        for (int k = 0; k < 6; ++k) {
-          const double cand = k * M_PI / 3.0;
-          const double v = std::abs(F(cand + M_PI));
-          if (v > best) best = v, u0 = cand;
-        }
-        const double c1 = std::cos(u0), s1 = std::sin(u0), c2 = std::cos(2 * u0), s2 = std::sin(2 * u0);
-        const double A0 = t[0], A1 = t[1] * c1 + t[2] * s1, B1 = -t[1] * s1 + t[2] * c1;
-        const double A2 = t[3] * c2 + t[4] * s2, B2 = -t[3] * s2 + t[4] * c2;
-        const double poly[5] = {A0 + A1 + A2, 2 * B1 + 4 * B2, 2 * A0 - 6 * A2, 2 * B1 - 4 * B2, A0 - A1 + A2};
-        double tr[4];
-        bool clustered[4];
-        nr = poly::real_roots(poly, 4, tr, 1e-6, clustered);
-        for (int k = 0; k < nr; ++k) {  // u = u0 + 2 atan t
-          const double den = 1.0 + tr[k] * tr[k], cv = (1.0 - tr[k] * tr[k]) / den, sv = 2.0 * tr[k] / den;
-          const double cu = cv * c1 - sv * s1, su = sv * c1 + cv * s1;
-          roots[k] = {std::atan2(su, cu), cu, su, clustered[k]};
-        }
+        constraint(add_trig_product, t);
+        nr = trig_quartic_roots(t, roots);
       } else {
         auto mul = [](const Poly3& p, const Poly3& q, double* t, double s) {
           for (int i = 0; i < 3; ++i)
@@ -606,9 +684,17 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
 }
 
 int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) const {
-  // Axes 2, 3, 4 parallel to n: their rotations keep n-components of points and fix n itself.
+  // Axes 2, 3, 4 parallel to n: their rotations keep n-components of points and fix n itself. With
+  // P = T M⁻¹ p6 (p6 on axis 6, nearest to axis 5) and X = R_T R_Mᵀ, w = −q1:
+  //   n·exp(w S1) P = n·exp(q5 S5) p6   (position along n)
+  //   n·Rot(a1, w) X a6 = n·R5 a6       (the angle between n and axis 6)
+  // On a UR arm p6 is on axis 5 as well: the first gives q1 alone (subproblem 4), the second then
+  // q5. Otherwise both are linear in (cos, sin) of w and of q5, (c5, s5) = B⁻¹(e(w) − β0), and
+  // c5² + s5² = 1 is a quartic in w. Then q6 by subproblem 1, θ2 + θ3 + θ4 from the rotation, and
+  // the planar joints 2, 3 by subproblems 3 and 1.
   const Axis &j1 = ax_[0], &j2 = ax_[1], &j3 = ax_[2], &j4 = ax_[3], &j5 = ax_[4], &j6 = ax_[5];
   const Vec3 n = j2.a;
+  const double s3 = (j3.a.dot(n) > 0.0) ? 1.0 : -1.0, s4 = (j4.a.dot(n) > 0.0) ? 1.0 : -1.0;
   const Mat3 X = T.topLeftCorner<3, 3>() * chain_.home().topLeftCorner<3, 3>().transpose();  // R_T R_Mᵀ
   const Vec3 pG = T.topLeftCorner<3, 3>() * home_inv_.topRightCorner<3, 1>() + T.topRightCorner<3, 1>() / scale_;
   auto G = [&](const Vec3& p) { return Vec3(X * p + pG); };  // T M⁻¹ on normalized points
@@ -616,29 +702,139 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
     const Vec3 par = axis.dot(x) * axis, per = x - par;
     return Vec3(par + v.c * per + v.s * axis.cross(per));
   };
-  auto neg = [](const Var& v) { return Var{-v.q, v.c, -v.s}; };
+  auto neg = [](const Var& v) { return Var{-v.q, v.c, -v.s, v.tangent}; };
   auto angle = [](double c, double s) {
     const double nn = std::sqrt(c * c + s * s);
     return nn > 0.0 ? Var{std::atan2(s, c), c / nn, s / nn} : Var{0.0, 1.0, 0.0};
   };
-  // q1: n·exp(−q1 S1) P = n·c56 with P = T M⁻¹ c56 (subproblem 4)
-  const Orbit o1 = orbit(j1, G(c56_));  // exp(w S1) P, w = −q1
-  const Poly3 e1{{n.dot(o1.o0) - n.dot(c56_), n.dot(o1.o1), n.dot(o1.o2)}};
-  Var w1[2];
-  int n1;
-  std::uint8_t flag1 = 0;
-  if (e1.c[1] * e1.c[1] + e1.c[2] * e1.c[2] <= 1e-24) {
-    if (std::abs(e1.c[0]) > 1e-7) return 0;
-    w1[0] = revolute(q_ref ? -q_ref[0] : 0.0), n1 = 1, flag1 = kPositionSingular;
+  const Orbit o1 = orbit(j1, G(p6_));  // exp(w S1) P
+  const Poly3 e1{{n.dot(o1.o0), n.dot(o1.o1), n.dot(o1.o2)}};
+  const Var ref_w = revolute(q_ref ? -q_ref[0] : 0.0);
+
+  // (q1, q5) pairs: at most 4 solutions, and room for near-duplicates from the polishing below
+  constexpr int kMaxPairs = 8;
+  struct Pair {
+    Var w, q5;
+    double residual;
+    std::uint8_t flags;
+  } pairs[kMaxPairs];
+  int npair = 0;
+  if (intersect56_) {
+    const Poly3 e{{e1.c[0] - n.dot(p6_), e1.c[1], e1.c[2]}};
+    Var w1[2];
+    int n1;
+    std::uint8_t flag1 = 0;
+    if (e.c[1] * e.c[1] + e.c[2] * e.c[2] <= 1e-24) {  // p6 on axis 1: q1 free
+      if (std::abs(e.c[0]) > 1e-7) return 0;
+      w1[0] = ref_w, n1 = 1, flag1 = kPositionSingular;
+    } else {
+      n1 = solve_poly3(JointType::Revolute, e, w1);
+    }
+    for (int a = 0; a < n1; ++a) {
+      // q5 (subproblem 4 in haversine form, accurate near the wrist singularity): the angle γ between
+      // n and R5(q5) a6 equals the one between v6 = Xᵀ R1 n and a6, and on the cone of R5 a6 about a5
+      // hav γ = hav(α5n − α56) + sin α5n sin α56 hav(q5 − q50).
+      const Vec3 v6 = X.transpose() * turn(j1.a, neg(w1[a]), n);
+      const double sn = v6.cross(j6.a).norm(), cs = v6.dot(j6.a);
+      const double hav_g = (cs > 0.0) ? sn * sn / (2.0 * (1.0 + cs)) : 0.5 * (1.0 - cs);  // sin²(γ/2)
+      const double havd = (hav_g - hav_offset_) / hav_scale_;
+      if (!(havd >= -1e-12 && havd <= 1.0 + 1e-12)) continue;
+      // q5 = q50 ± D with sin²(D/2) = havd
+      const double h = std::clamp(havd, 0.0, 1.0), cD = 1.0 - 2.0 * h, sD = 2.0 * std::sqrt(h * (1.0 - h));
+      for (double sign : {1.0, -1.0}) {
+        if (sign < 0.0 && sD <= 1e-15) break;
+        const double c = q50_.c * cD - sign * q50_.s * sD, s = q50_.s * cD + sign * q50_.c * sD;
+        pairs[npair++] = {w1[a], {std::atan2(s, c), c, s}, std::abs(e.at(JointType::Revolute, w1[a])) +
+                                                                tangent_penalty({w1[a]}), flag1};
+      }
+    }
   } else {
-    n1 = solve_poly3(JointType::Revolute, e1, w1);
+    const Vec3 xa = X * j6.a, xpar = j1.a.dot(xa) * j1.a, xper = xa - xpar;
+    const Poly3 e2{{n.dot(xpar), n.dot(xper), n.dot(j1.a.cross(xper))}};
+    const Poly3 L[2] = {e1, e2}, R[2] = {{{eq5_[0][0], eq5_[0][1], eq5_[0][2]}}, {{eq5_[1][0], eq5_[1][1], eq5_[1][2]}}};
+    Var ws[4], q5s[4];
+    int nw;
+    std::uint8_t flag = 0;
+    if (std::max({std::abs(e1.c[1]), std::abs(e1.c[2]), std::abs(e2.c[1]), std::abs(e2.c[2])}) <= 1e-12) {
+      // P on axis 1 and X a6 along it: q1 free, taken from q_ref (else 0); (c5, s5) from the 2×2 system
+      const double det = R[0].c[1] * R[1].c[2] - R[0].c[2] * R[1].c[1];
+      const double r0 = e1.c[0] - R[0].c[0], r1 = e2.c[0] - R[1].c[0];
+      const double c5 = (R[1].c[2] * r0 - R[0].c[2] * r1) / det, s5 = (R[0].c[1] * r1 - R[1].c[1] * r0) / det;
+      if (std::abs(std::hypot(c5, s5) - 1.0) > 1e-7) return 0;
+      ws[0] = ref_w, q5s[0] = angle(c5, s5), nw = 1, flag = kPositionSingular;
+    } else {
+      nw = solve_sp6(L, R, ws, q5s);
+    }
+    // Near the wrist singularity (R5 a6 = ±n: axes 4 and 6 aligned) two solutions meet and the
+    // quartic resolves them to ~√ε only. There q5 = q_a + D, q_a the aligning angle, with
+    // sin(γ/2) = sin α5 sin(|D|/2) (γ: the angle of Rot(a1, w) X a6 from ±n, α5: of a5 from n), and
+    // the first equation, F(w) = e1(w) − β1(q_a + D(w)), is bracketed about the root and bisected.
+    const double sin_a5 = j5.a.cross(n).norm();
+    auto F = [&](double w, int k, double sigma, Var* q5) {
+      const Vec3 v = turn(j1.a, revolute(w), xa), m = align_sign_[k] * n;
+      const double g = std::atan2(v.cross(m).norm(), v.dot(m));
+      const double D = 2.0 * std::asin(std::min(1.0, std::sin(0.5 * g) / sin_a5));
+      // within 1e-10 of the singularity the pose is singular to the 1e-10 check: q5 snaps onto q_a
+      const double q = align_q5_[k] + (D <= 1e-10 ? 0.0 : sigma * D);
+      *q5 = {q, std::cos(q), std::sin(q)};
+      return e1.at(JointType::Revolute, revolute(w)) - R[0].at(JointType::Revolute, *q5);
+    };
+    auto add_pair = [&](const Var& w, const Var& q5) {
+      for (int b = 0; b < npair; ++b)
+        if (std::abs(wrap_pi(pairs[b].q5.q - q5.q)) <= 1e-10 && std::abs(wrap_pi(pairs[b].w.q - w.q)) <= 1e-10) return;
+      if (npair == kMaxPairs) return;
+      double r[2];
+      for (int k = 0; k < 2; ++k) r[k] = L[k].at(JointType::Revolute, w) - R[k].at(JointType::Revolute, q5);
+      pairs[npair++] = {w, q5, std::abs(r[0]) + std::abs(r[1]) + tangent_penalty({w, q5}), flag};
+    };
+    // the roots of F_σ on either side of w0, each bracketed by expanding steps and bisected
+    auto polish = [&](double w0, int k, double sigma) {
+      Var t;
+      const double f0 = F(w0, k, sigma, &t);
+      bool found = false;
+      for (double side : {-1.0, 1.0}) {
+        double lo = w0, flo = f0;
+        for (double r = 1e-10; r <= 1e-3 && lo == w0; r *= 2.0) {
+          const double f = F(w0 + side * r, k, sigma, &t);
+          if ((f > 0.0) != (f0 > 0.0)) lo = w0 + side * r, flo = f;
+        }
+        if (lo == w0) continue;
+        double hi = w0;
+        for (int it = 0; it < 64 && std::abs(hi - lo) > 1e-16 * (1.0 + std::abs(lo)); ++it) {
+          const double mid = 0.5 * (lo + hi), fm = F(mid, k, sigma, &t);
+          if ((fm > 0.0) == (flo > 0.0)) lo = mid, flo = fm;
+          else hi = mid;
+        }
+        const Var w = revolute(0.5 * (lo + hi));
+        F(w.q, k, sigma, &t);
+        add_pair(w, t);
+        found = true;
+      }
+      return found;
+    };
+    for (int a = 0; a < nw; ++a) {
+      Var q5 = q5s[a];
+      bool done = false;
+      for (int k = 0; k < nalign_ && !done; ++k) {
+        const double dq = wrap_pi(q5.q - align_q5_[k]);
+        if (std::abs(dq) > 1e-4) continue;
+        // both signs of D (the quartic may have merged a pair into one root)
+        done = polish(ws[a].q, k, 1.0);
+        done = polish(ws[a].q, k, -1.0) || done;
+        // F touching zero without a sign change: the exact singularity
+        if (!done && std::abs(dq) <= 1e-6 && (ws[a].tangent || q5.tangent))
+          q5 = {align_q5_[k], std::cos(align_q5_[k]), std::sin(align_q5_[k]), true};
+      }
+      if (!done) add_pair(ws[a], q5);
+    }
   }
+
   const Vec3& eperp = e_dir_[0];  // a unit vector ⊥ n
-  // With axes 4 and 6 aligned, θ4 is free but for the planar reach: the point exp(θ4 S4) c56 must
-  // lie at a distance ρ from axis 3 with |D − ℓ| ≤ ρ ≤ D + ℓ (ℓ: axes 2–3, D: target–axis 2).
+  // With axes 4 and 6 aligned, θ4 is free but for the planar reach: the point x = exp(θ4 S4) x5
+  // must lie at a distance ρ from axis 3 with |D − ℓ| ≤ ρ ≤ D + ℓ (ℓ: axes 2–3, D: target–axis 2).
   // Keep the preferred θ4 when it is feasible, else take the nearest feasible one.
-  auto feasible_theta4 = [&](double preferred, const Vec3& target) {
-    const Orbit o4 = orbit(j4, c56_);
+  auto feasible_theta4 = [&](double preferred, const Vec3& x5, const Vec3& target) {
+    const Orbit o4 = orbit(j4, x5);
     const Vec3 e0 = o4.o0 - j3.r - n.dot(o4.o0 - j3.r) * n;
     const Poly3 rho2{{e0.dot(e0) + o4.o1.dot(o4.o1), 2 * e0.dot(o4.o1), 2 * e0.dot(o4.o2)}};
     const Vec3 l = j3.r - j2.r - n.dot(j3.r - j2.r) * n, t = target - j2.r - n.dot(target - j2.r) * n;
@@ -657,77 +853,59 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
     return best;
   };
   int nraw = 0;
-  for (int a = 0; a < n1; ++a) {
-    const Var q1 = neg(w1[a]);
-    const Vec3 m = turn(j1.a, q1, n);  // R1 n
-    // q5 (subproblem 4 in haversine form, accurate near the wrist singularity): the angle γ between
-    // n and R5(q5) a6 equals the one between v6 = Xᵀ R1 n and a6, and on the cone of R5 a6 about a5
-    // hav γ = hav(α5n − α56) + sin α5n sin α56 hav(q5 − q50).
-    const Vec3 v6 = X.transpose() * m;
-    const double sn = v6.cross(j6.a).norm(), cs = v6.dot(j6.a);
-    const double hav_g = (cs > 0.0) ? sn * sn / (2.0 * (1.0 + cs)) : 0.5 * (1.0 - cs);  // sin²(γ/2)
-    const double havd = (hav_g - hav_offset_) / hav_scale_;
-    Var q5s[2];
-    int n5 = 0;
-    if (havd >= -1e-12 && havd <= 1.0 + 1e-12) {  // q5 = q50 ± D with sin²(D/2) = havd
-      const double h = std::clamp(havd, 0.0, 1.0), cD = 1.0 - 2.0 * h, sD = 2.0 * std::sqrt(h * (1.0 - h));
-      for (double sign : {1.0, -1.0}) {
-        if (sign < 0.0 && sD <= 1e-15) break;
-        const double c = q50_.c * cD - sign * q50_.s * sD, s = q50_.s * cD + sign * q50_.c * sD;
-        q5s[n5++] = {std::atan2(s, c), c, s};
+  for (int a = 0; a < npair; ++a) {
+    const Var q1 = neg(pairs[a].w), q5 = pairs[a].q5;
+    const std::uint8_t flag1 = pairs[a].flags;
+    double res5 = pairs[a].residual;
+    // planar joints 2, 3: exp(q2 S2) exp(q3 S3) x = target, distances to axis 2 in the plane ⊥ n
+    auto planar = [&](const Vec3& x, const Vec3& target, auto&& emit) {
+      const Orbit o3 = orbit(j3, x);
+      const Vec3 d = o3.o0 - j2.r - n.dot(o3.o0 - j2.r) * n;
+      const Vec3 dp = target - j2.r - n.dot(target - j2.r) * n;
+      const Poly3 e3{{d.dot(d) + o3.o1.dot(o3.o1) - dp.dot(dp), 2 * d.dot(o3.o1), 2 * d.dot(o3.o2)}};
+      Var q3s[2];
+      const int n3 = solve_poly3(JointType::Revolute, e3, q3s);
+      for (int c = 0; c < n3; ++c) {
+        const Vec3 x3 = o3.at(q3s[c]) - j2.r;
+        const Vec3 xp = x3 - n.dot(x3) * n;
+        const Var q2 = angle(xp.dot(dp), n.dot(xp.cross(dp)));
+        emit(q2.q, q3s[c].q, std::max(res5, std::abs(xp.norm() - dp.norm())) + tangent_penalty({q3s[c]}));
       }
-    }
-    for (int b = 0; b < n5; ++b) {
-      const Var q5 = q5s[b];
-      // q6: R6 (Xᵀ R1 n) = R5ᵀ n (subproblem 1)
-      const Vec3 w6 = turn(j5.a, neg(q5), n);
-      const Vec3 v6p = v6 - v6.dot(j6.a) * j6.a, w6p = w6 - w6.dot(j6.a) * j6.a;
-      double res5 = std::abs(e1.at(JointType::Revolute, w1[a])) + tangent_penalty({w1[a]});
-      // planar joints 2, 3: exp(q2 S2) exp(q3 S3) x = target, distances to axis 2 in the plane ⊥ n
-      auto planar = [&](const Vec3& x, const Vec3& target, auto&& emit) {
-        const Orbit o3 = orbit(j3, x);
-        const Vec3 d = o3.o0 - j2.r - n.dot(o3.o0 - j2.r) * n;
-        const Vec3 dp = target - j2.r - n.dot(target - j2.r) * n;
-        const Poly3 e3{{d.dot(d) + o3.o1.dot(o3.o1) - dp.dot(dp), 2 * d.dot(o3.o1), 2 * d.dot(o3.o2)}};
-        Var q3s[2];
-        const int n3 = solve_poly3(JointType::Revolute, e3, q3s);
-        for (int c = 0; c < n3; ++c) {
-          const Vec3 x3 = o3.at(q3s[c]) - j2.r;
-          const Vec3 xp = x3 - n.dot(x3) * n;
-          const Var q2 = angle(xp.dot(dp), n.dot(xp.cross(dp)));
-          emit(q2.q, q3s[c].q, std::max(res5, std::abs(xp.norm() - dp.norm())) + tangent_penalty({q3s[c]}));
-        }
-      };
-      auto put = [&](double q2, double q3, double q4, double q6, double res, std::uint8_t flags) {
-        Raw& r = raw[nraw++];
-        r.flags = flags;
-        r.q[0] = q1.q, r.q[1] = q2, r.q[2] = q3, r.q[3] = q4, r.q[4] = q5.q, r.q[5] = q6;
-        r.residual = res;
-      };
-      if (v6p.norm() <= 1e-12 || w6p.norm() <= 1e-12) {
-        // axes 4 and 6 aligned (R5 a6 = σ n): θ4 from q_ref (else 0); the planar chain carries the
-        // point c56 (fixed by joints 5, 6) and R1ᵀ X R5ᵀ = Rot(n, θ2 + θ3 + θ4 + σ θ6)
-        const Vec3 target = o1.at(w1[a]);  // exp(−q1 S1) T M⁻¹ c56
-        const double t4 = feasible_theta4(q_ref ? q_ref[3] : 0.0, target);
-        const double sigma = (n.dot(turn(j5.a, q5, j6.a)) > 0.0) ? 1.0 : -1.0;
-        const Vec3 re = turn(j1.a, neg(q1), X * turn(j5.a, neg(q5), eperp));
-        const double phi = std::atan2(n.dot(eperp.cross(re)), eperp.dot(re));
-        planar(orbit(j4, c56_).at(revolute(t4)), target, [&](double q2, double q3, double res) {
-          put(q2, q3, t4, sigma * (phi - q2 - q3 - t4), res, flag1 | kWristSingular);
-        });
-        continue;
-      }
-      res5 = std::max(res5, std::abs(v6p.norm() - w6p.norm()));  // the q6 match (subproblem 1)
-      const Var q6 = angle(v6p.dot(w6p), j6.a.dot(v6p.cross(w6p)));
-      // θ2 + θ3 + θ4: the rotation R1ᵀ X R6ᵀ R5ᵀ about n
-      const Vec3 r234e = turn(j1.a, neg(q1), X * turn(j6.a, neg(q6), turn(j5.a, neg(q5), eperp)));
-      const double t234 = std::atan2(n.dot(eperp.cross(r234e)), eperp.dot(r234e));
-      // exp(q2 S2) exp(q3 S3) r4 = exp(−q1 S1) G exp(−q6 S6) exp(−q5 S5) r4 (subproblems 3, 1)
-      const Vec3 p4 = orbit(j1, G(orbit(j6, orbit(j5, j4.r).at(neg(q5))).at(neg(q6)))).at(neg(q1));
-      planar(j4.r, p4, [&](double q2, double q3, double res) {
-        put(q2, q3, t234 - q2 - q3, q6.q, res, flag1);
+    };
+    auto put = [&](double q2, double q3, double q4, double q6, double res, std::uint8_t flags) {
+      Raw& r = raw[nraw++];
+      r.flags = flags;
+      r.q[0] = q1.q, r.q[1] = q2, r.q[2] = q3, r.q[3] = q4, r.q[4] = q5.q, r.q[5] = q6;
+      r.residual = res;
+    };
+    // q6: R6 (Xᵀ R1 n) = R5ᵀ n (subproblem 1)
+    const Vec3 v6 = X.transpose() * turn(j1.a, q1, n), w6 = turn(j5.a, neg(q5), n);
+    const Vec3 v6p = v6 - v6.dot(j6.a) * j6.a, w6p = w6 - w6.dot(j6.a) * j6.a;
+    if (v6p.norm() <= 1e-12 || w6p.norm() <= 1e-12) {
+      // axes 4 and 6 aligned (R5 a6 = σ n): θ4 from q_ref (else the nearest feasible); the planar
+      // chain carries x5 = exp(q5 S5) p6 (fixed by joint 6) to exp(−q1 S1) P, and
+      // R1ᵀ X R5ᵀ = Rot(n, θ2 + s3 θ3 + s4 θ4 + σ θ6)
+      const Vec3 target = o1.at(pairs[a].w);
+      const Vec3 x5 = intersect56_ ? p6_ : orbit(j5, p6_).at(q5);
+      const double t4 = feasible_theta4(q_ref ? q_ref[3] : 0.0, x5, target);
+      const double sigma = (n.dot(turn(j5.a, q5, j6.a)) > 0.0) ? 1.0 : -1.0;
+      const Vec3 re = turn(j1.a, neg(q1), X * turn(j5.a, neg(q5), eperp));
+      const double phi = std::atan2(n.dot(eperp.cross(re)), eperp.dot(re));
+      planar(orbit(j4, x5).at(revolute(t4)), target, [&](double q2, double q3, double res) {
+        put(q2, q3, t4, sigma * (phi - q2 - s3 * q3 - s4 * t4), res, flag1 | kWristSingular);
       });
+      continue;
     }
+    res5 = std::max(res5, std::abs(v6p.norm() - w6p.norm()));  // the q6 match (subproblem 1)
+    const Var q6 = angle(v6p.dot(w6p), j6.a.dot(v6p.cross(w6p)));
+    // θ2 + s3 θ3 + s4 θ4: the rotation R1ᵀ X R6ᵀ R5ᵀ about n
+    const Vec3 r234e = turn(j1.a, neg(q1), X * turn(j6.a, neg(q6), turn(j5.a, neg(q5), eperp)));
+    const double t234 = std::atan2(n.dot(eperp.cross(r234e)), eperp.dot(r234e));
+    // exp(q2 S2) exp(q3 S3) r4 = exp(−q1 S1) G exp(−q6 S6) exp(−q5 S5) r4 (subproblems 3, 1)
+    const Vec3 p4 = orbit(j1, G(orbit(j6, orbit(j5, j4.r).at(neg(q5))).at(neg(q6)))).at(neg(q1));
+    planar(j4.r, p4, [&](double q2, double q3, double res) {
+      put(q2, q3, s4 * (t234 - q2 - s3 * q3), q6.q, res, flag1);
+    });
   }
   return nraw;
 }
@@ -779,7 +957,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     for (int r = 0; r < std::min(k, capacity); ++r) std::reverse(out + 6 * r, out + 6 * r + 6);
     return k;
   }
-  Raw raw[kMaxBranches];
+  Raw raw[2 * kMaxBranches];  // the three-parallel quartic may add near-duplicates near its singularity
   const int nraw = (class_.family == Family::SphericalWrist) ? solve_spherical(T, opt.q_ref, raw)
                                                              : solve_parallel(T, opt.q_ref, raw);
   const int n = 6;
@@ -791,7 +969,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     double* q = raw[i].q;
     for (int j = 0; j < n; ++j)
       if (ax_[j].type == JointType::Revolute) q[j] = wrap_pi(q[j]);
-    if (raw[i].residual > 1e-13) {  // refined on the full forward kinematics, or dropped
+    if (raw[i].residual + defect_ > 1e-13) {  // refined on the full forward kinematics, or dropped
       // a wrist-singular branch keeps θ4; if no solution has that θ4 (the pose is only nearly
       // singular), all joints move
       double q0[6];
@@ -818,7 +996,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
         dup = dj <= tol;
       }
     }
-    if (dup) continue;
+    if (dup || nkept == kMaxBranches) continue;
     kept_loose[nkept] = loose;
     std::copy(q, q + n, kept[nkept++]);
     if (!opt.limits) {

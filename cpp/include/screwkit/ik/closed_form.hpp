@@ -15,6 +15,8 @@
 
 namespace screwkit::ik {
 
+/// Closed-form families: axes 4, 5, 6 meeting (Aydın–Kucuk, Pieper); axes 2, 3, 4 parallel (UR type, or
+/// axes 5, 6 skew: a quartic in q1 or q5); none.
 enum class Family : std::uint8_t { SphericalWrist, ThreeParallel, None };
 
 struct Classification {
@@ -100,6 +102,7 @@ class ClosedFormIK {
   Classification class_;
   std::shared_ptr<const ClosedFormIK> reversed_;  // set when the family is the reversed chain's
   double scale_ = 1.0;  // lengths are divided by it internally
+  double defect_ = 0.0;  // how far the geometry is from the family's (within the tolerance): then every branch is refined
   Axis ax_[6];
   Mat4 home_inv_;
   // spherical wrist
@@ -120,7 +123,11 @@ class ClosedFormIK {
   double beta_ = 0.0;
   bool oblique_wrist_ = false;  // axis 5 not perpendicular to axes 4 and 6
   // three parallel axes
-  Vec3 c56_;               // intersection of axes 5 and 6 (normalized)
+  Vec3 p6_;                // the point of axis 6 nearest to axis 5 (normalized)
+  bool intersect56_ = false;  // axes 5 and 6 meet (UR type)
+  double eq5_[2][3] = {};     // n·exp(q5 S5) p6 and n·R5 a6 in (1, cos q5, sin q5)
+  double align_q5_[2] = {}, align_sign_[2] = {};  // the q5 with R5 a6 = ±n (axes 4, 6 aligned), where one exists
+  int nalign_ = 0;
   double hav_offset_ = 0.0, hav_scale_ = 1.0;  // q5 by haversines: hav(α5n − α56), sin α5n sin α56
   struct {
     double q, c, s;
