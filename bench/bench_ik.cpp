@@ -14,7 +14,7 @@
 // The timed call is solver.solve(T, out, 8, opts) with opts.limits = false (all branches, angles
 // in (−π, π]), into a caller-provided buffer; nothing else is in the loop but the sink.
 //
-// The four arms are plain standard DH (a, α, d; zero θ offsets, no base or tool), the chain that
+// The five arms are plain standard DH (a, α, d; zero θ offsets, no base or tool), the chain that
 // EAIK's DhRobot can express and that bench_ik.py gives all three libraries. The catalogue KR 16 and
 // IRB 140 (screwkit.robots) add θ offsets, a base and a tool; they are timed here too, as extra rows.
 #include <cmath>
@@ -70,6 +70,11 @@ std::vector<Robot> robots() {
                {0, 0, 0, 0, 0, 0}, Mat4::Identity(), Mat4::Identity(), 20240603});
   r.push_back({"abb_irb140", {0.07, 0.36, 0, 0, 0, 0}, {-h, 0, -h, h, -h, 0}, {0.352, 0, 0, 0.38, 0, 0.065},
                {0, 0, 0, 0, 0, 0}, Mat4::Identity(), Mat4::Identity(), 20240604});
+  // A UR5 with axes 5 and 6 0.03 m apart (a5): three parallel axes, no intersecting pair (bench_ik.py's
+  // "ur5_offset").
+  r.push_back({"ur5_offset", {0, -0.425, -0.39225, 0, 0.03, 0}, {h, 0, 0, h, -h, 0},
+               {0.089159, 0, 0, 0.10915, 0.09465, 0.0823}, {0, 0, 0, 0, 0, 0}, Mat4::Identity(), Mat4::Identity(),
+               20240605});
   // The catalogue versions (θ offsets, base, tool): screwkit only.
   Robot k = r[2];
   k.name = "kuka_kr16 (catalogue: θ3 offset, base, tool)";
@@ -209,8 +214,8 @@ int main(int argc, char** argv) {
               rounds, target_us, kPool, n_check);
   std::printf("- poses: fk of q uniform in [−π, π)^6 (SplitMix64, seed 20240601 + robot index); checksums of the pool "
               "(Σq, ΣT): ");
-  for (std::size_t r = 0; r < 4; ++r)
-    std::printf("%s %.12g, %.12g%s", arms[r].name.c_str(), q_checksum[r], T_checksum[r], r < 3 ? "; " : "\n");
+  for (std::size_t r = 0; r < 5; ++r)
+    std::printf("%s %.12g, %.12g%s", arms[r].name.c_str(), q_checksum[r], T_checksum[r], r < 4 ? "; " : "\n");
   std::printf("- Eigen %d.%d.%d; compiled with GCC %s; SIMD in use: %s\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
               EIGEN_MINOR_VERSION, __VERSION__, Eigen::SimdInstructionSetsInUse());
   const bench::Stat floor = bench::stat_of(ops[0]);

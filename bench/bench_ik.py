@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """Closed-form IK from Python: screwkit vs EAIK vs IK-Geo on the same arms and poses, one process.
 
-Robots: PUMA 560, UR5, KUKA KR 16, ABB IRB 140 as plain standard DH (a, α, d of
+Robots: PUMA 560, UR5, KUKA KR 16, ABB IRB 140 and a UR5 with axes 5, 6 skew as plain standard DH (a, α, d of
 screwkit.robots.dh_table; zero θ offsets, no base or tool, which is what EAIK's DhRobot can
 express), one screwkit.Chain per arm that all three libraries are built from:
   * screwkit: ik.Solver(chain);
   * EAIK:     eaik.IK_DH.DhRobot(alpha, a, d) (its fk is checked against chain.fk);
   * IK-Geo:   ik_geo.Robot.<family>(H, P) with EAIK's remodelled H, P (p45 = p56 = 0, which the
               spherical families need), family spherical_two_parallel (PUMA, KR 16, IRB 140) or
-              three_parallel_two_intersecting (UR5); its end frame is base-aligned at q = 0, so it is
+              three_parallel_two_intersecting (UR5) or three_parallel (UR5 offset); its end frame is base-aligned at q = 0, so it is
               given R R_home_dhᵀ (transposed, as IK-Geo wants) and checked through chain.fk.
 Poses: T_k = chain.fk(q_k), q_k uniform in [−π, π)^6 from SplitMix64 (seed 20240601 + robot index),
 bit for bit the q of bench_ik.cpp. The first 1024 are the timing pool; all --check poses are used for
@@ -49,7 +49,19 @@ SEED0 = 20240601
 EXACT = 1e-9   # a solution is exact when fk(q) matches T to this (m and rad)
 FOUND = 1e-6   # the generating q is found when a solution matches it to this (rad, mod 2π)
 ARMS = [("puma560", "spherical_two_parallel"), ("ur5", "three_parallel_two_intersecting"),
-        ("kuka_kr16", "spherical_two_parallel"), ("abb_irb140", "spherical_two_parallel")]
+        ("kuka_kr16", "spherical_two_parallel"), ("abb_irb140", "spherical_two_parallel"),
+        ("ur5_offset", "three_parallel")]
+
+
+def dh_of(name):
+    """The catalogue DH table; "ur5_offset" is the UR5 with axes 5 and 6 0.03 m apart (a5), three
+    parallel axes and no intersecting pair (bench_ik.cpp has the same arm)."""
+    if name == "ur5_offset":
+        t = robots.dh_table("ur5")
+        a = t.a.copy()
+        a[4] = 0.03
+        return t._replace(a=a)
+    return robots.dh_table(name)
 
 
 def pose_errors(chain, Q, Tt):
@@ -152,9 +164,9 @@ def main() -> int:
 
     checks, acc, ops, arms = [], {}, [], []
     for r, (name, family) in enumerate(ARMS):
-        t = robots.dh_table(name)
+        t = dh_of(name)
         chain = screwkit.Chain.from_dh(t.a, t.alpha, t.d, [0.0] * 6, "RRRRRR", convention="standard")
-        cat_same = not np.any(t.theta_offset) and t.base is None and t.tool is None
+        cat_same = not np.any(t.theta_offset) and t.base is None and t.tool is None and name in robots.names()
         Qt = splitmix64_uniform(SEED0 + r, n_check * 6, -np.pi, np.pi).reshape(n_check, 6)
         T = chain.fk_batch(Qt)
         Tl = [np.ascontiguousarray(x) for x in T]
@@ -169,7 +181,7 @@ def main() -> int:
             msg += "; catalogue chain = plain DH"
             cat = robots.get(name)
             checks.append((f"{name} catalogue fk vs plain DH", np.abs(cat.fk_batch(Qt[:256]) - T[:256]).max()))
-        else:
+        elif name in robots.names():
             msg += "; catalogue θ offsets/base/tool dropped (same mechanism)"
         arms.append(msg)
 

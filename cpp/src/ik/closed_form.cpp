@@ -159,6 +159,27 @@ int solve_sp6(const Poly3* L, const Poly3* R, Var* u, Var* v) noexcept {
   return nr;
 }
 
+/// x rotated about the unit axis by the angle v.
+Vec3 rotate(const Vec3& axis, const Var& v, const Vec3& x) noexcept {
+  const Vec3 par = axis.dot(x) * axis, per = x - par;
+  return Vec3(par + v.c * per + v.s * axis.cross(per));
+}
+
+/// The angle of (c, s), with its cosine and sine normalized (0 for the zero vector).
+Var unit_angle(double c, double s) noexcept {
+  const double nn = std::sqrt(c * c + s * s);
+  return nn > 0.0 ? Var{std::atan2(s, c), c / nn, s / nn} : Var{0.0, 1.0, 0.0};
+}
+
+/// A (q1, q5) candidate of the three-parallel family (w = −q1): at most 4 solutions, and room for
+/// near-duplicates from the polishing near the wrist singularity.
+struct Pair {
+  Var w, q5;
+  double residual;
+  std::uint8_t flags;
+};
+constexpr int kMaxPairs = 8;
+
 /// Half-angle quaternion [cos(q/2); sin(q/2) a] from cos q and sin q, q ∈ (−π, π] (no trigonometry).
 Vec4 half_angle_quat(const Vec3& a, double c, double s) noexcept {
   double ch, sh;
@@ -259,6 +280,92 @@ std::string types_of(const Chain& c, int from, int to) {
   std::string s;
   for (int i = from; i < to; ++i) s += c.joint_types()[i] == JointType::Revolute ? 'R' : 'P';
   return s;
+}
+
+/// The (q1, q5) pairs of a three-parallel arm with axes 5 and 6 skew (see solve_parallel): e1(w) =
+/// n·exp(w S1) P, xa = X a6, eq5 the rows n·exp(q5 S5) p6 and n·R5 a6, sin_a5 = |a5 × n|, the
+/// aligning q5 (R5 a6 = ±n) and q_ref's w. Writes ≤ kMaxPairs pairs; returns the count.
+int skew_pairs(const Vec3& a1, const Vec3& n, const Vec3& xa, const Poly3& e1, const double (*eq5)[3], double sin_a5,
+               const double* align_q5, const double* align_sign, int nalign, const Var& ref_w, Pair* pairs) {
+  int npair = 0;
+  const Vec3 xpar = a1.dot(xa) * a1, xper = xa - xpar;
+  const Poly3 e2{{n.dot(xpar), n.dot(xper), n.dot(a1.cross(xper))}};
+  const Poly3 L[2] = {e1, e2}, R[2] = {{{eq5[0][0], eq5[0][1], eq5[0][2]}}, {{eq5[1][0], eq5[1][1], eq5[1][2]}}};
+  Var ws[4], q5s[4];
+  int nw;
+  std::uint8_t flag = 0;
+  if (std::max({std::abs(e1.c[1]), std::abs(e1.c[2]), std::abs(e2.c[1]), std::abs(e2.c[2])}) <= 1e-12) {
+    // P on axis 1 and X a6 along it: q1 free, taken from q_ref (else 0); (c5, s5) from the 2×2 system
+    const double det = R[0].c[1] * R[1].c[2] - R[0].c[2] * R[1].c[1];
+    const double r0 = e1.c[0] - R[0].c[0], r1 = e2.c[0] - R[1].c[0];
+    const double c5 = (R[1].c[2] * r0 - R[0].c[2] * r1) / det, s5 = (R[0].c[1] * r1 - R[1].c[1] * r0) / det;
+    if (std::abs(std::hypot(c5, s5) - 1.0) > 1e-7) return 0;
+    ws[0] = ref_w, q5s[0] = unit_angle(c5, s5), nw = 1, flag = kPositionSingular;
+  } else {
+    nw = solve_sp6(L, R, ws, q5s);
+  }
+  // Near the wrist singularity (R5 a6 = ±n: axes 4 and 6 aligned) two solutions meet and the
+  // quartic resolves them to ~√ε only. There q5 = q_a + D, q_a the aligning angle, with
+  // sin(γ/2) = sin α5 sin(|D|/2) (γ: the angle of Rot(a1, w) X a6 from ±n, α5: of a5 from n), and
+  // the first equation, F(w) = e1(w) − β1(q_a + D(w)), is bracketed about the root and bisected.
+      auto F = [&](double w, int k, double sigma, Var* q5) {
+    const Vec3 v = rotate(a1, revolute(w), xa), m = align_sign[k] * n;
+    const double g = std::atan2(v.cross(m).norm(), v.dot(m));
+    const double D = 2.0 * std::asin(std::min(1.0, std::sin(0.5 * g) / sin_a5));
+    // within 1e-10 of the singularity the pose is singular to the 1e-10 check: q5 snaps onto q_a
+    const double q = align_q5[k] + (D <= 1e-10 ? 0.0 : sigma * D);
+    *q5 = {q, std::cos(q), std::sin(q)};
+    return e1.at(JointType::Revolute, revolute(w)) - R[0].at(JointType::Revolute, *q5);
+  };
+  auto add_pair = [&](const Var& w, const Var& q5) {
+    for (int b = 0; b < npair; ++b)
+      if (std::abs(wrap_pi(pairs[b].q5.q - q5.q)) <= 1e-10 && std::abs(wrap_pi(pairs[b].w.q - w.q)) <= 1e-10) return;
+    if (npair == kMaxPairs) return;
+    double r[2];
+    for (int k = 0; k < 2; ++k) r[k] = L[k].at(JointType::Revolute, w) - R[k].at(JointType::Revolute, q5);
+    pairs[npair++] = {w, q5, std::abs(r[0]) + std::abs(r[1]) + tangent_penalty({w, q5}), flag};
+  };
+  // the roots of F_σ on either side of w0, each bracketed by expanding steps and bisected
+  auto polish = [&](double w0, int k, double sigma) {
+    Var t;
+    const double f0 = F(w0, k, sigma, &t);
+    bool found = false;
+    for (double side : {-1.0, 1.0}) {
+      double lo = w0, flo = f0;
+      for (double r = 1e-10; r <= 1e-3 && lo == w0; r *= 2.0) {
+        const double f = F(w0 + side * r, k, sigma, &t);
+        if ((f > 0.0) != (f0 > 0.0)) lo = w0 + side * r, flo = f;
+      }
+      if (lo == w0) continue;
+      double hi = w0;
+      for (int it = 0; it < 64 && std::abs(hi - lo) > 1e-16 * (1.0 + std::abs(lo)); ++it) {
+        const double mid = 0.5 * (lo + hi), fm = F(mid, k, sigma, &t);
+        if ((fm > 0.0) == (flo > 0.0)) lo = mid, flo = fm;
+        else hi = mid;
+      }
+      const Var w = revolute(0.5 * (lo + hi));
+      F(w.q, k, sigma, &t);
+      add_pair(w, t);
+      found = true;
+    }
+    return found;
+  };
+  for (int a = 0; a < nw; ++a) {
+    Var q5 = q5s[a];
+    bool done = false;
+    for (int k = 0; k < nalign && !done; ++k) {
+      const double dq = wrap_pi(q5.q - align_q5[k]);
+      if (std::abs(dq) > 1e-4) continue;
+      // both signs of D (the quartic may have merged a pair into one root)
+      done = polish(ws[a].q, k, 1.0);
+      done = polish(ws[a].q, k, -1.0) || done;
+      // F touching zero without a sign change: the exact singularity
+      if (!done && std::abs(dq) <= 1e-6 && (ws[a].tangent || q5.tangent))
+        q5 = {align_q5[k], std::cos(align_q5[k]), std::sin(align_q5[k]), true};
+    }
+    if (!done) add_pair(ws[a], q5);
+  }
+  return npair;
 }
 
 }  // namespace
@@ -698,26 +805,12 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
   const Mat3 X = T.topLeftCorner<3, 3>() * chain_.home().topLeftCorner<3, 3>().transpose();  // R_T R_Mᵀ
   const Vec3 pG = T.topLeftCorner<3, 3>() * home_inv_.topRightCorner<3, 1>() + T.topRightCorner<3, 1>() / scale_;
   auto G = [&](const Vec3& p) { return Vec3(X * p + pG); };  // T M⁻¹ on normalized points
-  auto turn = [](const Vec3& axis, const Var& v, const Vec3& x) {  // rotate a vector about axis by v
-    const Vec3 par = axis.dot(x) * axis, per = x - par;
-    return Vec3(par + v.c * per + v.s * axis.cross(per));
-  };
   auto neg = [](const Var& v) { return Var{-v.q, v.c, -v.s, v.tangent}; };
-  auto angle = [](double c, double s) {
-    const double nn = std::sqrt(c * c + s * s);
-    return nn > 0.0 ? Var{std::atan2(s, c), c / nn, s / nn} : Var{0.0, 1.0, 0.0};
-  };
   const Orbit o1 = orbit(j1, G(p6_));  // exp(w S1) P
   const Poly3 e1{{n.dot(o1.o0), n.dot(o1.o1), n.dot(o1.o2)}};
   const Var ref_w = revolute(q_ref ? -q_ref[0] : 0.0);
 
-  // (q1, q5) pairs: at most 4 solutions, and room for near-duplicates from the polishing below
-  constexpr int kMaxPairs = 8;
-  struct Pair {
-    Var w, q5;
-    double residual;
-    std::uint8_t flags;
-  } pairs[kMaxPairs];
+  Pair pairs[kMaxPairs];
   int npair = 0;
   if (intersect56_) {
     const Poly3 e{{e1.c[0] - n.dot(p6_), e1.c[1], e1.c[2]}};
@@ -734,7 +827,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       // q5 (subproblem 4 in haversine form, accurate near the wrist singularity): the angle γ between
       // n and R5(q5) a6 equals the one between v6 = Xᵀ R1 n and a6, and on the cone of R5 a6 about a5
       // hav γ = hav(α5n − α56) + sin α5n sin α56 hav(q5 − q50).
-      const Vec3 v6 = X.transpose() * turn(j1.a, neg(w1[a]), n);
+      const Vec3 v6 = X.transpose() * rotate(j1.a, neg(w1[a]), n);
       const double sn = v6.cross(j6.a).norm(), cs = v6.dot(j6.a);
       const double hav_g = (cs > 0.0) ? sn * sn / (2.0 * (1.0 + cs)) : 0.5 * (1.0 - cs);  // sin²(γ/2)
       const double havd = (hav_g - hav_offset_) / hav_scale_;
@@ -749,84 +842,8 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       }
     }
   } else {
-    const Vec3 xa = X * j6.a, xpar = j1.a.dot(xa) * j1.a, xper = xa - xpar;
-    const Poly3 e2{{n.dot(xpar), n.dot(xper), n.dot(j1.a.cross(xper))}};
-    const Poly3 L[2] = {e1, e2}, R[2] = {{{eq5_[0][0], eq5_[0][1], eq5_[0][2]}}, {{eq5_[1][0], eq5_[1][1], eq5_[1][2]}}};
-    Var ws[4], q5s[4];
-    int nw;
-    std::uint8_t flag = 0;
-    if (std::max({std::abs(e1.c[1]), std::abs(e1.c[2]), std::abs(e2.c[1]), std::abs(e2.c[2])}) <= 1e-12) {
-      // P on axis 1 and X a6 along it: q1 free, taken from q_ref (else 0); (c5, s5) from the 2×2 system
-      const double det = R[0].c[1] * R[1].c[2] - R[0].c[2] * R[1].c[1];
-      const double r0 = e1.c[0] - R[0].c[0], r1 = e2.c[0] - R[1].c[0];
-      const double c5 = (R[1].c[2] * r0 - R[0].c[2] * r1) / det, s5 = (R[0].c[1] * r1 - R[1].c[1] * r0) / det;
-      if (std::abs(std::hypot(c5, s5) - 1.0) > 1e-7) return 0;
-      ws[0] = ref_w, q5s[0] = angle(c5, s5), nw = 1, flag = kPositionSingular;
-    } else {
-      nw = solve_sp6(L, R, ws, q5s);
-    }
-    // Near the wrist singularity (R5 a6 = ±n: axes 4 and 6 aligned) two solutions meet and the
-    // quartic resolves them to ~√ε only. There q5 = q_a + D, q_a the aligning angle, with
-    // sin(γ/2) = sin α5 sin(|D|/2) (γ: the angle of Rot(a1, w) X a6 from ±n, α5: of a5 from n), and
-    // the first equation, F(w) = e1(w) − β1(q_a + D(w)), is bracketed about the root and bisected.
-    const double sin_a5 = j5.a.cross(n).norm();
-    auto F = [&](double w, int k, double sigma, Var* q5) {
-      const Vec3 v = turn(j1.a, revolute(w), xa), m = align_sign_[k] * n;
-      const double g = std::atan2(v.cross(m).norm(), v.dot(m));
-      const double D = 2.0 * std::asin(std::min(1.0, std::sin(0.5 * g) / sin_a5));
-      // within 1e-10 of the singularity the pose is singular to the 1e-10 check: q5 snaps onto q_a
-      const double q = align_q5_[k] + (D <= 1e-10 ? 0.0 : sigma * D);
-      *q5 = {q, std::cos(q), std::sin(q)};
-      return e1.at(JointType::Revolute, revolute(w)) - R[0].at(JointType::Revolute, *q5);
-    };
-    auto add_pair = [&](const Var& w, const Var& q5) {
-      for (int b = 0; b < npair; ++b)
-        if (std::abs(wrap_pi(pairs[b].q5.q - q5.q)) <= 1e-10 && std::abs(wrap_pi(pairs[b].w.q - w.q)) <= 1e-10) return;
-      if (npair == kMaxPairs) return;
-      double r[2];
-      for (int k = 0; k < 2; ++k) r[k] = L[k].at(JointType::Revolute, w) - R[k].at(JointType::Revolute, q5);
-      pairs[npair++] = {w, q5, std::abs(r[0]) + std::abs(r[1]) + tangent_penalty({w, q5}), flag};
-    };
-    // the roots of F_σ on either side of w0, each bracketed by expanding steps and bisected
-    auto polish = [&](double w0, int k, double sigma) {
-      Var t;
-      const double f0 = F(w0, k, sigma, &t);
-      bool found = false;
-      for (double side : {-1.0, 1.0}) {
-        double lo = w0, flo = f0;
-        for (double r = 1e-10; r <= 1e-3 && lo == w0; r *= 2.0) {
-          const double f = F(w0 + side * r, k, sigma, &t);
-          if ((f > 0.0) != (f0 > 0.0)) lo = w0 + side * r, flo = f;
-        }
-        if (lo == w0) continue;
-        double hi = w0;
-        for (int it = 0; it < 64 && std::abs(hi - lo) > 1e-16 * (1.0 + std::abs(lo)); ++it) {
-          const double mid = 0.5 * (lo + hi), fm = F(mid, k, sigma, &t);
-          if ((fm > 0.0) == (flo > 0.0)) lo = mid, flo = fm;
-          else hi = mid;
-        }
-        const Var w = revolute(0.5 * (lo + hi));
-        F(w.q, k, sigma, &t);
-        add_pair(w, t);
-        found = true;
-      }
-      return found;
-    };
-    for (int a = 0; a < nw; ++a) {
-      Var q5 = q5s[a];
-      bool done = false;
-      for (int k = 0; k < nalign_ && !done; ++k) {
-        const double dq = wrap_pi(q5.q - align_q5_[k]);
-        if (std::abs(dq) > 1e-4) continue;
-        // both signs of D (the quartic may have merged a pair into one root)
-        done = polish(ws[a].q, k, 1.0);
-        done = polish(ws[a].q, k, -1.0) || done;
-        // F touching zero without a sign change: the exact singularity
-        if (!done && std::abs(dq) <= 1e-6 && (ws[a].tangent || q5.tangent))
-          q5 = {align_q5_[k], std::cos(align_q5_[k]), std::sin(align_q5_[k]), true};
-      }
-      if (!done) add_pair(ws[a], q5);
-    }
+    npair = skew_pairs(j1.a, n, X * j6.a, e1, eq5_, j5.a.cross(n).norm(), align_q5_, align_sign_, nalign_, ref_w, pairs);
+    if (npair == 0) return 0;
   }
 
   const Vec3& eperp = e_dir_[0];  // a unit vector ⊥ n
@@ -868,7 +885,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       for (int c = 0; c < n3; ++c) {
         const Vec3 x3 = o3.at(q3s[c]) - j2.r;
         const Vec3 xp = x3 - n.dot(x3) * n;
-        const Var q2 = angle(xp.dot(dp), n.dot(xp.cross(dp)));
+        const Var q2 = unit_angle(xp.dot(dp), n.dot(xp.cross(dp)));
         emit(q2.q, q3s[c].q, std::max(res5, std::abs(xp.norm() - dp.norm())) + tangent_penalty({q3s[c]}));
       }
     };
@@ -879,7 +896,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       r.residual = res;
     };
     // q6: R6 (Xᵀ R1 n) = R5ᵀ n (subproblem 1)
-    const Vec3 v6 = X.transpose() * turn(j1.a, q1, n), w6 = turn(j5.a, neg(q5), n);
+    const Vec3 v6 = X.transpose() * rotate(j1.a, q1, n), w6 = rotate(j5.a, neg(q5), n);
     const Vec3 v6p = v6 - v6.dot(j6.a) * j6.a, w6p = w6 - w6.dot(j6.a) * j6.a;
     if (v6p.norm() <= 1e-12 || w6p.norm() <= 1e-12) {
       // axes 4 and 6 aligned (R5 a6 = σ n): θ4 from q_ref (else the nearest feasible); the planar
@@ -888,8 +905,8 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       const Vec3 target = o1.at(pairs[a].w);
       const Vec3 x5 = intersect56_ ? p6_ : orbit(j5, p6_).at(q5);
       const double t4 = feasible_theta4(q_ref ? q_ref[3] : 0.0, x5, target);
-      const double sigma = (n.dot(turn(j5.a, q5, j6.a)) > 0.0) ? 1.0 : -1.0;
-      const Vec3 re = turn(j1.a, neg(q1), X * turn(j5.a, neg(q5), eperp));
+      const double sigma = (n.dot(rotate(j5.a, q5, j6.a)) > 0.0) ? 1.0 : -1.0;
+      const Vec3 re = rotate(j1.a, neg(q1), X * rotate(j5.a, neg(q5), eperp));
       const double phi = std::atan2(n.dot(eperp.cross(re)), eperp.dot(re));
       planar(orbit(j4, x5).at(revolute(t4)), target, [&](double q2, double q3, double res) {
         put(q2, q3, t4, sigma * (phi - q2 - s3 * q3 - s4 * t4), res, flag1 | kWristSingular);
@@ -897,9 +914,9 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       continue;
     }
     res5 = std::max(res5, std::abs(v6p.norm() - w6p.norm()));  // the q6 match (subproblem 1)
-    const Var q6 = angle(v6p.dot(w6p), j6.a.dot(v6p.cross(w6p)));
+    const Var q6 = unit_angle(v6p.dot(w6p), j6.a.dot(v6p.cross(w6p)));
     // θ2 + s3 θ3 + s4 θ4: the rotation R1ᵀ X R6ᵀ R5ᵀ about n
-    const Vec3 r234e = turn(j1.a, neg(q1), X * turn(j6.a, neg(q6), turn(j5.a, neg(q5), eperp)));
+    const Vec3 r234e = rotate(j1.a, neg(q1), X * rotate(j6.a, neg(q6), rotate(j5.a, neg(q5), eperp)));
     const double t234 = std::atan2(n.dot(eperp.cross(r234e)), eperp.dot(r234e));
     // exp(q2 S2) exp(q3 S3) r4 = exp(−q1 S1) G exp(−q6 S6) exp(−q5 S5) r4 (subproblems 3, 1)
     const Vec3 p4 = orbit(j1, G(orbit(j6, orbit(j5, j4.r).at(neg(q5))).at(neg(q6)))).at(neg(q1));
