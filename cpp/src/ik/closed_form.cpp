@@ -806,6 +806,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
   const Vec3 pG = T.topLeftCorner<3, 3>() * home_inv_.topRightCorner<3, 1>() + T.topRightCorner<3, 1>() / scale_;
   auto G = [&](const Vec3& p) { return Vec3(X * p + pG); };  // T M⁻¹ on normalized points
   auto neg = [](const Var& v) { return Var{-v.q, v.c, -v.s, v.tangent}; };
+  const Vec3 xa = X * j6.a;
   const Orbit o1 = orbit(j1, G(p6_));  // exp(w S1) P
   const Poly3 e1{{n.dot(o1.o0), n.dot(o1.o1), n.dot(o1.o2)}};
   const Var ref_w = revolute(q_ref ? -q_ref[0] : 0.0);
@@ -827,8 +828,8 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       // q5 (subproblem 4 in haversine form, accurate near the wrist singularity): the angle γ between
       // n and R5(q5) a6 equals the one between v6 = Xᵀ R1 n and a6, and on the cone of R5 a6 about a5
       // hav γ = hav(α5n − α56) + sin α5n sin α56 hav(q5 − q50).
-      const Vec3 v6 = X.transpose() * rotate(j1.a, neg(w1[a]), n);
-      const double sn = v6.cross(j6.a).norm(), cs = v6.dot(j6.a);
+      const Vec3 m = rotate(j1.a, neg(w1[a]), n);  // R1 n; γ is also the angle between it and X a6
+      const double sn = m.cross(xa).norm(), cs = m.dot(xa);
       const double hav_g = (cs > 0.0) ? sn * sn / (2.0 * (1.0 + cs)) : 0.5 * (1.0 - cs);  // sin²(γ/2)
       const double havd = (hav_g - hav_offset_) / hav_scale_;
       if (!(havd >= -1e-12 && havd <= 1.0 + 1e-12)) continue;
@@ -842,7 +843,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       }
     }
   } else {
-    npair = skew_pairs(j1.a, n, X * j6.a, e1, eq5_, j5.a.cross(n).norm(), align_q5_, align_sign_, nalign_, ref_w, pairs);
+    npair = skew_pairs(j1.a, n, xa, e1, eq5_, j5.a.cross(n).norm(), align_q5_, align_sign_, nalign_, ref_w, pairs);
     if (npair == 0) return 0;
   }
 
