@@ -36,6 +36,9 @@ fi
 
 # cmake/ninja may come from the venv (pip's cmake) or the system.
 PATH="$(dirname "$PYTHON"):$PATH"
+# numpy's OpenBLAS threads spin after each matrix product (the accuracy checks make some) and,
+# on a machine with few CPUs, take time from the timed thread of every library alike.
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 
 echo "== configure + build in $BUILD_DIR (Release, -O3 -DNDEBUG ${EXTRA_CXX_FLAGS})" >&2
 cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DSCREWKIT_BUILD_BENCH=ON \
