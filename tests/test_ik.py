@@ -504,6 +504,34 @@ def test_three_parallel_complete_against_newton():
     assert checked > 100
 
 
+def test_three_parallel_nearly_wrist_singular():
+    """Skew axes 5, 6 with axes 4 and 6 able to align (alpha5 = -alpha4): poses within 1e-9 .. 1e-3
+    rad of the wrist singularity, where the quartic's roots pair up and are re-solved by bisection.
+    Every pose has FK-verified solutions, and q is among them up to the pose's conditioning
+    (1e-10 / sigma_min(J)) for all but a few near folds (there two solutions nearly coincide and
+    the linear bound underestimates how far a valid one may lie)."""
+    missed, total = 0, 0
+    for seed in (3000, 3001, 3002, 3003):
+        chain0, reach, dh = three_parallel_arm(seed)
+        alpha = dh.alpha.copy()
+        alpha[4] = -alpha[3]
+        dh = dh._replace(alpha=alpha)
+        chain = Chain.from_dh(dh.a, dh.alpha, dh.d, dh.theta_offset, dh.joint_types, convention="standard",
+                              base=dh.base, tool=dh.tool)
+        solver = ik.Solver(chain)
+        rng = np.random.default_rng(seed)
+        for _ in range(400):
+            q = rng.uniform(-3, 3, 6)
+            q[4] = wrap(-dh.theta_offset[4] + 10 ** rng.uniform(-9, -3) * rng.choice([-1.0, 1.0]))
+            T = chain.fk(q)
+            sols, _ = solver.solve(T, None, False)
+            assert len(sols) >= 1, (seed, q)
+            assert_valid(chain, reach, sols, T)
+            total += 1
+            missed += np.abs(wrap(sols - q)).max(1).min() >= 1e-6 + POS_TOL / sigma_min(chain, q, reach)
+    assert missed <= total // 200, f"q not recovered for {missed} of {total} nearly singular poses"
+
+
 @pytest.mark.parametrize("a5", [1e-3, 1e-6, 3e-8, 2e-9, 1e-10])
 def test_three_parallel_nearly_intersecting(a5):
     """Axes 5 and 6 almost meeting, above the 1e-9 classification tolerance (reach ~ 3 m) or within

@@ -305,15 +305,17 @@ int skew_pairs(const Vec3& a1, const Vec3& n, const Vec3& xa, const Poly3& e1, c
     nw = solve_sp6(L, R, ws, q5s);
   }
   // Near the wrist singularity (R5 a6 = ±n: axes 4 and 6 aligned) two solutions meet and the
-  // quartic resolves them to ~√ε only. There q5 = q_a + D, q_a the aligning angle, with
-  // sin(γ/2) = sin α5 sin(|D|/2) (γ: the angle of Rot(a1, w) X a6 from ±n, α5: of a5 from n), and
-  // the first equation, F(w) = e1(w) − β1(q_a + D(w)), is bracketed about the root and bisected.
-      auto F = [&](double w, int k, double sigma, Var* q5) {
+  // quartic resolves them to ~√ε only. There q5 = q_a + σD, q_a the aligning angle, with
+  // sin(γ/2) = sin α5 sin(D/2) (γ: the angle of Rot(a1, w) X a6 from ±n, α5: of a5 from n), and the
+  // first equation becomes F_σ(w) = e1(w) − β1(q_a + σD(w)) = 0. D is smallest at w_s, where
+  // Rot(a1, w) X a6 comes nearest to ±n (subproblem 1), and F_σ is V-shaped about it at the scale of
+  // the pose's distance from the singularity (the two solutions may even share σ, ~1e-9 apart):
+  // every sign change on a geometric grid about w_s is bisected.
+  auto F = [&](double w, int k, double sigma, Var* q5) {
     const Vec3 v = rotate(a1, revolute(w), xa), m = align_sign[k] * n;
     const double g = std::atan2(v.cross(m).norm(), v.dot(m));
     const double D = 2.0 * std::asin(std::min(1.0, std::sin(0.5 * g) / sin_a5));
-    // within 1e-10 of the singularity the pose is singular to the 1e-10 check: q5 snaps onto q_a
-    const double q = align_q5[k] + (D <= 1e-10 ? 0.0 : sigma * D);
+    const double q = align_q5[k] + sigma * D;
     *q5 = {q, std::cos(q), std::sin(q)};
     return e1.at(JointType::Revolute, revolute(w)) - R[0].at(JointType::Revolute, *q5);
   };
@@ -325,43 +327,69 @@ int skew_pairs(const Vec3& a1, const Vec3& n, const Vec3& xa, const Poly3& e1, c
     for (int k = 0; k < 2; ++k) r[k] = L[k].at(JointType::Revolute, w) - R[k].at(JointType::Revolute, q5);
     pairs[npair++] = {w, q5, std::abs(r[0]) + std::abs(r[1]) + tangent_penalty({w, q5}), flag};
   };
-  // the roots of F_σ on either side of w0, each bracketed by expanding steps and bisected
-  auto polish = [&](double w0, int k, double sigma) {
-    Var t;
-    const double f0 = F(w0, k, sigma, &t);
+  auto polish = [&](int k) {
+    const double w_s = rotation_angle(a1, xa, align_sign[k] * n);
     bool found = false;
-    for (double side : {-1.0, 1.0}) {
-      double lo = w0, flo = f0;
-      for (double r = 1e-10; r <= 1e-3 && lo == w0; r *= 2.0) {
-        const double f = F(w0 + side * r, k, sigma, &t);
-        if ((f > 0.0) != (f0 > 0.0)) lo = w0 + side * r, flo = f;
+    Var t;
+    for (double sigma : {1.0, -1.0}) {
+      const double f_s = F(w_s, k, sigma, &t);
+      for (double side : {-1.0, 1.0}) {
+        // the grid, with the quartic's own roots on this side as extra points: two close roots
+        // lie on either side of them, where a grid cell alone may hold both
+        double offs[128];
+        int noff = 0;
+        for (double r = 1e-13; r <= 1e-2; r *= 1.25) offs[noff++] = r;
+        for (int a = 0; a < nw; ++a) {
+          const double d = side * wrap_pi(ws[a].q - w_s);
+          if (d > 0.0 && d < 1e-2) offs[noff++] = d;
+        }
+        std::sort(offs, offs + noff);
+        double prev = w_s, f_prev = f_s;
+        for (int i = 0; i < noff; ++i) {
+          const double w = w_s + side * offs[i], f = F(w, k, sigma, &t);
+          if ((f > 0.0) != (f_prev > 0.0)) {
+            double lo = prev, hi = w, flo = f_prev;
+            for (int it = 0; it < 80 && std::abs(hi - lo) > 1e-16 * (1.0 + std::abs(lo)); ++it) {
+              const double mid = 0.5 * (lo + hi), fm = F(mid, k, sigma, &t);
+              if ((fm > 0.0) == (flo > 0.0)) lo = mid, flo = fm;
+              else hi = mid;
+            }
+            const Var wr = revolute(0.5 * (lo + hi));
+            F(wr.q, k, sigma, &t);
+            // within 1e-10 of the singularity the pose is singular to the 1e-10 check: q5 snaps onto q_a
+            if (std::abs(t.q - align_q5[k]) <= 1e-10) t = {align_q5[k], std::cos(align_q5[k]), std::sin(align_q5[k])};
+            add_pair(wr, t);
+            found = true;
+          }
+          prev = w, f_prev = f;
+        }
       }
-      if (lo == w0) continue;
-      double hi = w0;
-      for (int it = 0; it < 64 && std::abs(hi - lo) > 1e-16 * (1.0 + std::abs(lo)); ++it) {
-        const double mid = 0.5 * (lo + hi), fm = F(mid, k, sigma, &t);
-        if ((fm > 0.0) == (flo > 0.0)) lo = mid, flo = fm;
-        else hi = mid;
-      }
-      const Var w = revolute(0.5 * (lo + hi));
-      F(w.q, k, sigma, &t);
-      add_pair(w, t);
-      found = true;
     }
     return found;
   };
+  bool polished[2] = {false, false}, found[2] = {false, false};
   for (int a = 0; a < nw; ++a) {
     Var q5 = q5s[a];
     bool done = false;
     for (int k = 0; k < nalign && !done; ++k) {
       const double dq = wrap_pi(q5.q - align_q5[k]);
       if (std::abs(dq) > 1e-4) continue;
-      // both signs of D (the quartic may have merged a pair into one root)
-      done = polish(ws[a].q, k, 1.0);
-      done = polish(ws[a].q, k, -1.0) || done;
-      // F touching zero without a sign change: the exact singularity
-      if (!done && std::abs(dq) <= 1e-6 && (ws[a].tangent || q5.tangent))
+      if (!polished[k]) polished[k] = true, found[k] = polish(k);
+      done = found[k];
+      // no sign change: F touches zero, at the singularity itself (then q5 snaps) or where the two
+      // solutions coincide (the quartic's double root is kept, and refined)
+      if (!done && std::abs(dq) <= 1e-9 && (ws[a].tangent || q5.tangent))
         q5 = {align_q5[k], std::cos(align_q5[k]), std::sin(align_q5[k]), true};
+    }
+    if (!done && (ws[a].tangent || q5.tangent)) {
+      // a double root split by rounding into two clustered roots: their mean is the accurate one
+      for (int b = a + 1; b < nw; ++b) {
+        const double dw = wrap_pi(ws[b].q - ws[a].q), d5 = wrap_pi(q5s[b].q - q5.q);
+        if (std::abs(dw) > 1e-6 || std::abs(d5) > 1e-6) continue;
+        Var wm = revolute(ws[a].q + 0.5 * dw), qm = revolute(q5.q + 0.5 * d5);
+        wm.tangent = qm.tangent = true;
+        add_pair(wm, qm);
+      }
     }
     if (!done) add_pair(ws[a], q5);
   }
