@@ -29,15 +29,16 @@ Array as_array(const py::handle& obj, const char* name) {
 }
 
 Array checked(const py::handle& obj, const char* name, std::initializer_list<py::ssize_t> shape_list) {
-  const std::vector<py::ssize_t> shape(shape_list);
+  const py::ssize_t* shape = shape_list.begin();  // no copy: this runs on every call
   Array a = as_array(obj, name);
-  bool ok = a.ndim() == static_cast<py::ssize_t>(shape.size());
-  for (size_t i = 0; ok && i < shape.size(); ++i) ok = shape[i] < 0 || a.shape(i) == shape[i];
+  const size_t rank = shape_list.size();
+  bool ok = a.ndim() == static_cast<py::ssize_t>(rank);
+  for (size_t i = 0; ok && i < rank; ++i) ok = shape[i] < 0 || a.shape(i) == shape[i];
   if (!ok) {
     std::string want = "(";
-    for (size_t i = 0; i < shape.size(); ++i) {
+    for (size_t i = 0; i < rank; ++i) {
       want += shape[i] < 0 ? std::string("k") : std::to_string(shape[i]);
-      want += (shape.size() == 1) ? "," : (i + 1 < shape.size() ? ", " : "");
+      want += (rank == 1) ? "," : (i + 1 < rank ? ", " : "");
     }
     want += ")";
     throw py::value_error(std::string(name) + " must have shape " + want + ", got shape " + shape_str(a));
@@ -90,12 +91,13 @@ Mat3 as_rotation(const py::handle& obj, const char* name) {
 
 Mat4 as_pose(const py::handle& obj, const char* name, double tol) { return rigid(as_mat4(obj, name), name, tol); }
 
-Mat4 rigid(Mat4 T, const std::string& name_s, double tol) {
-  const char* name = name_s.c_str();
+Mat4 rigid(Mat4 T, const char* name, double tol, py::ssize_t index) {
+  // the label "name[index]" is made only for an error message (this runs once per pose of a batch)
+  auto label = [&] { return index < 0 ? std::string(name) : std::string(name) + "[" + std::to_string(index) + "]"; };
   if ((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
-    throw py::value_error(std::string(name) + " is not a rigid transform (expected last row [0, 0, 0, 1] to 1e-9)");
+    throw py::value_error(label() + " is not a rigid transform (expected last row [0, 0, 0, 1] to 1e-9)");
   }
-  check_rotation(T.topLeftCorner<3, 3>(), name, tol);
+  if (!lie::is_rotation(T.topLeftCorner<3, 3>(), tol)) check_rotation(T.topLeftCorner<3, 3>(), label().c_str(), tol);
   T.row(3) << 0.0, 0.0, 0.0, 1.0;
   return T;
 }

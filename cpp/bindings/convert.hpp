@@ -44,8 +44,9 @@ struct VectorView {
 Mat3 as_rotation(const py::handle& obj, const char* name);
 /// A 4×4 rigid transform [[R, p], [0, 0, 0, 1]] whose R is a rotation to `tol`.
 Mat4 as_pose(const py::handle& obj, const char* name, double tol = kRotationTol);
-/// T checked as in as_pose (T finite already), returned with its last row exactly [0, 0, 0, 1].
-Mat4 rigid(Mat4 T, const std::string& name, double tol = kRotationTol);
+/// T checked as in as_pose (T finite already), returned with its last row exactly [0, 0, 0, 1];
+/// errors name it `name`, or `name[index]` for index ≥ 0 (a pose of a batch).
+Mat4 rigid(Mat4 T, const char* name, double tol = kRotationTol, py::ssize_t index = -1);
 /// Throws ValueError unless R is a rotation to `tol` (max |RᵀR − I|, det R > 0).
 void check_rotation(const Mat3& R, const char* name, double tol = kRotationTol);
 /// A unit quaternion [s, x, y, z] (norm 1 to 1e-9).

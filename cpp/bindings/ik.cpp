@@ -74,8 +74,8 @@ py::tuple solve_many(const ClosedFormIK& s, py::handle Ts, int num_threads, bool
   const py::ssize_t m = A.shape(0);
   std::vector<Mat4> poses(m);
   for (py::ssize_t i = 0; i < m; ++i) {
-    poses[i] = ik_pose(rigid(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(A.data() + 16 * i),
-                             "Ts[" + std::to_string(i) + "]", kPoseTol));
+    poses[i] = ik_pose(rigid(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(A.data() + 16 * i), "Ts",
+                             kPoseTol, i));
   }
   // Solve every pose into its own slot of P rows, then pack the rows into the output; poses with
   // more than P solutions (joint-limit copies) are solved again there.
