@@ -4,10 +4,10 @@ Families (``classify(chain)``):
 
 * ``spherical_wrist`` — axes 4, 5, 6 meet in a point; joints 1–3 any of RRR, RRP, RPR, PRR, RPP,
   PRP, PPR, PPP with any geometry. The wrist centre is decoupled; the positioning joints come in
-  closed form when axes are parallel or intersecting, otherwise from Pieper's quartic
-  (companion-matrix eigenvalues, Newton-polished); the wrist angles of an Euler wrist (axis 5
-  perpendicular to 4 and 6) from the quaternion of the remaining rotation (Aydın–Kucuk eqs.
-  42–44), those of an oblique wrist from subproblems 2 and 1.
+  closed form when axes are parallel or intersecting, otherwise from Pieper's quartic (real
+  roots isolated between its critical points, safeguarded Newton); the wrist angles of an Euler
+  wrist (axis 5 perpendicular to 4 and 6) from the quaternion of the remaining rotation
+  (Aydın–Kucuk eqs. 42–44), those of an oblique wrist from subproblems 2 and 1.
 * ``three_parallel`` — axes 2, 3, 4 parallel. With axes 5, 6 intersecting (UR-type arms) by
   subproblems: q1, q5, q6, then the planar joints 2, 3, 4; with axes 5, 6 skew, (q1, q5) from a
   trigonometric quartic (two equations linear in their cosines and sines), then the same.
