@@ -52,11 +52,26 @@ void check_rotation(const Mat3& R, const char* name, double tol = kRotationTol);
 /// A unit quaternion [s, x, y, z] (norm 1 to 1e-9).
 Vec4 as_unit_quat(const py::handle& obj, const char* name);
 
+/// A new uninitialised C-contiguous array of the given shape (≤ 4 dimensions), made by numpy's
+/// PyArray_NewFromDescr without the heap-allocated shape and stride vectors of py::array_t's
+/// constructors (this runs on every call that returns an array).
+template <class T>
+py::array_t<T> new_array(std::initializer_list<py::ssize_t> shape) {
+  Py_intptr_t dims[4];
+  int nd = 0;
+  for (const py::ssize_t d : shape) dims[nd++] = d;
+  auto& api = py::detail::npy_api::get();
+  PyObject* a = api.PyArray_NewFromDescr_(api.PyArray_Type_, py::dtype::of<T>().release().ptr(), nd, dims,
+                                          nullptr, nullptr, 0, nullptr);
+  if (!a) throw py::error_already_set();
+  return py::reinterpret_steal<py::array_t<T>>(a);
+}
+
 /// Copies a row-major block of k matrices of size r×c into a new (k, r, c) array.
 template <class M>
 py::array_t<double> stack(const M* mats, py::ssize_t k) {
   const py::ssize_t r = M::RowsAtCompileTime, c = M::ColsAtCompileTime;
-  py::array_t<double> out({k, r, c});
+  py::array_t<double> out = new_array<double>({k, r, c});
   auto o = out.mutable_unchecked<3>();
   for (py::ssize_t i = 0; i < k; ++i)
     for (py::ssize_t a = 0; a < r; ++a)
@@ -68,7 +83,7 @@ py::array_t<double> stack(const M* mats, py::ssize_t k) {
 template <class M>
 py::array_t<double> to_numpy(const M& m) {
   constexpr py::ssize_t r = M::RowsAtCompileTime, c = M::ColsAtCompileTime;
-  py::array_t<double> out = (c == 1) ? py::array_t<double>(r) : py::array_t<double>({r, c});
+  py::array_t<double> out = (c == 1) ? new_array<double>({r}) : new_array<double>({r, c});
   Eigen::Map<Eigen::Matrix<double, r, c, (c == 1) ? Eigen::ColMajor : Eigen::RowMajor>>(out.mutable_data()) = m;
   return out;
 }

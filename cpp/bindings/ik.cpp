@@ -62,9 +62,9 @@ py::tuple solve_one(const ClosedFormIK& s, py::handle T, py::object q_ref, bool 
     buf = many.data(), flags = many_flags.data();
     k = s.solve(Tm, buf, k, opt, flags);
   }
-  py::array_t<double> out({py::ssize_t(k), py::ssize_t(6)});
+  py::array_t<double> out = new_array<double>({k, 6});
   std::copy(buf, buf + 6 * k, out.mutable_data());
-  py::array_t<std::uint8_t> fl(k);
+  py::array_t<std::uint8_t> fl = new_array<std::uint8_t>({k});
   std::copy(flags, flags + k, fl.mutable_data());
   return py::make_tuple(out, fl);
 }
@@ -80,7 +80,7 @@ py::tuple solve_many(const ClosedFormIK& s, py::handle Ts, int num_threads, bool
   // Solve every pose into its own slot of P rows, then pack the rows into the output; poses with
   // more than P solutions (joint-limit copies) are solved again there.
   const int P = std::min(s.max_solutions(limits), kFewRows);
-  py::array_t<double> slots({m * P, py::ssize_t(6)});
+  py::array_t<double> slots = new_array<double>({m * P, 6});
   std::vector<int> counts(m);
   ik::SolveOptions opt;
   opt.limits = limits;
@@ -90,11 +90,11 @@ py::tuple solve_many(const ClosedFormIK& s, py::handle Ts, int num_threads, bool
   }
   py::ssize_t total = 0;
   for (py::ssize_t i = 0; i < m; ++i) total += counts[i];
-  py::array_t<py::ssize_t> pose_index(total);
+  py::array_t<py::ssize_t> pose_index = new_array<py::ssize_t>({total});
   py::ssize_t* pi = pose_index.mutable_data();
   for (py::ssize_t i = 0; i < m; ++i) pi = std::fill_n(pi, counts[i], i);
   const double* src = slots.data();
-  py::array_t<double> out({total, py::ssize_t(6)});
+  py::array_t<double> out = new_array<double>({total, 6});
   double* dst = out.mutable_data();
   {
     py::gil_scoped_release release;

@@ -87,7 +87,7 @@ auto rethrow(F&& f) -> decltype(f()) {
 
 py::array_t<double> jac_to_numpy(const Jacobian& J, bool transpose) {
   const py::ssize_t n = J.cols();
-  py::array_t<double> out = transpose ? py::array_t<double>({n, py::ssize_t(6)}) : py::array_t<double>({py::ssize_t(6), n});
+  py::array_t<double> out = transpose ? new_array<double>({n, 6}) : new_array<double>({6, n});
   auto o = out.mutable_unchecked<2>();
   for (py::ssize_t r = 0; r < 6; ++r)
     for (py::ssize_t c = 0; c < n; ++c) {
@@ -203,7 +203,7 @@ which masses/coms/inertias are given. Other options as in from_screws.)doc")
       .def("fk_batch", [](const Chain& c, py::handle Q) {
         const Array A = checked(Q, "Q", {-1, c.dof()});
         const py::ssize_t k = A.shape(0), n = c.dof();
-        py::array_t<double> out({k, py::ssize_t(4), py::ssize_t(4)});
+        py::array_t<double> out = new_array<double>({k, 4, 4});
         double* o = out.mutable_data();
         const double* qd = A.data();
         {
