@@ -160,7 +160,7 @@ int solve_sp6(const Poly3* L, const Poly3* R, Var* u, Var* v) noexcept {
 }
 
 /// x rotated about the unit axis by the angle v.
-Vec3 rotate(const Vec3& axis, const Var& v, const Vec3& x) noexcept {
+[[gnu::always_inline]] inline Vec3 rotate(const Vec3& axis, const Var& v, const Vec3& x) noexcept {
   const Vec3 par = axis.dot(x) * axis, per = x - par;
   return Vec3(par + v.c * per + v.s * axis.cross(per));
 }
