@@ -65,6 +65,12 @@ def test_hot_paths_do_not_allocate_and_cpp_batch_ik_matches(build):
     assert "batch mismatches 0" in res.stdout
 
 
+def test_internal_atan2_within_2_ulp_of_libm(build):
+    res = subprocess.run([build(ROOT / "tests" / "cpp", "test_atan2")], capture_output=True, text=True)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "beyond 2 ulp 0 special mismatches 0" in res.stdout
+
+
 def puma():
     return sk.Chain.from_dh([0, 0.4318, 0.0203, 0, 0, 0], [np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0],
                             [0, 0, 0.15005, 0.4318, 0, 0])

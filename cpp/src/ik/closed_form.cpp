@@ -13,6 +13,8 @@
 #include "screwkit/lie/so3.hpp"
 #include "screwkit/poly/roots.hpp"
 
+#include "../lie/atan2.hpp"
+
 namespace screwkit::ik {
 
 namespace {
@@ -117,7 +119,7 @@ int trig_quartic_roots(const double* t, Var* roots) noexcept {
   for (int k = 0; k < nr; ++k) {  // u = u0 + 2 atan t
     const double den = 1.0 + tr[k] * tr[k], cv = (1.0 - tr[k] * tr[k]) / den, sv = 2.0 * tr[k] / den;
     const double cu = cv * c1 - sv * s1, su = sv * c1 + cv * s1;
-    roots[k] = {std::atan2(su, cu), cu, su, clustered[k]};
+    roots[k] = {detail::atan2(su, cu), cu, su, clustered[k]};
   }
   return nr;
 }
@@ -152,7 +154,7 @@ int solve_sp6(const Poly3* L, const Poly3* R, Var* u, Var* v) noexcept {
   for (int k = 0; k < nr; ++k) {
     const double c = y[0].at(JointType::Revolute, roots[k]), s = y[1].at(JointType::Revolute, roots[k]);
     const double nn = std::sqrt(c * c + s * s);
-    const Var other{std::atan2(s, c), c / nn, s / nn, roots[k].tangent};
+    const Var other{detail::atan2(s, c), c / nn, s / nn, roots[k].tangent};
     u[k] = solve_v ? roots[k] : other;
     v[k] = solve_v ? other : roots[k];
   }
@@ -168,7 +170,7 @@ int solve_sp6(const Poly3* L, const Poly3* R, Var* u, Var* v) noexcept {
 /// The angle of (c, s), with its cosine and sine normalized (0 for the zero vector).
 Var unit_angle(double c, double s) noexcept {
   const double nn = std::sqrt(c * c + s * s);
-  return nn > 0.0 ? Var{std::atan2(s, c), c / nn, s / nn} : Var{0.0, 1.0, 0.0};
+  return nn > 0.0 ? Var{detail::atan2(s, c), c / nn, s / nn} : Var{0.0, 1.0, 0.0};
 }
 
 /// A (q1, q5) candidate of the three-parallel family (w = −q1): at most 4 solutions, and room for
@@ -313,7 +315,7 @@ int skew_pairs(const Vec3& a1, const Vec3& n, const Vec3& xa, const Poly3& e1, c
   // every sign change on a geometric grid about w_s is bisected.
   auto F = [&](double w, int k, double sigma, Var* q5) {
     const Vec3 v = rotate(a1, revolute(w), xa), m = align_sign[k] * n;
-    const double g = std::atan2(v.cross(m).norm(), v.dot(m));
+    const double g = detail::atan2(v.cross(m).norm(), v.dot(m));
     const double D = 2.0 * std::asin(std::min(1.0, std::sin(0.5 * g) / sin_a5));
     const double q = align_q5[k] + sigma * D;
     *q5 = {q, std::cos(q), std::sin(q)};
@@ -565,7 +567,7 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
     const Vec3 z = ax_[3].a, y = (ax_[4].a - ax_[4].a.dot(z) * z).normalized(), x = y.cross(z);
     Mat3 W;
     W << x, y, z;
-    beta_ = std::atan2(ax_[5].a.dot(x), ax_[5].a.dot(z));
+    beta_ = detail::atan2(ax_[5].a.dot(x), ax_[5].a.dot(z));
     const Vec4 qW = lie::quat_from_matrix(W);
     wrist_conj_ = lie::quat_conj(qW);
     wrist_beta_ = lie::quat_mul(qW, Vec4(std::cos(0.5 * beta_), 0.0, std::sin(0.5 * beta_), 0.0));
@@ -579,7 +581,7 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
     defect_ = std::max(n.cross(ax_[2].a).norm(), n.cross(ax_[3].a).norm());
     e_dir_[0] = perpendicular(n);
     if (intersect56_) {
-      const double a5n = std::atan2(a5.cross(n).norm(), a5.dot(n)), a56 = std::atan2(a5.cross(a6).norm(), a5.dot(a6));
+      const double a5n = detail::atan2(a5.cross(n).norm(), a5.dot(n)), a56 = detail::atan2(a5.cross(a6).norm(), a5.dot(a6));
       const double h = std::sin(0.5 * (a5n - a56));
       hav_offset_ = h * h;
       hav_scale_ = std::sin(a5n) * std::sin(a56);
@@ -647,8 +649,8 @@ int ClosedFormIK::wrist(const Vec4& q, const double* q_ref, const Raw& pos, Raw*
   // Aydın–Kucuk eqs. (42)–(44): in the wrist frame, q = q(Wᵀ R456 W Ry(β)) = q(Rz(θ4) Ry(b) Rz(θ6)),
   // b = θ5 + β, is [c(b/2) c((θ4+θ6)/2), −s(b/2) s((θ4−θ6)/2), s(b/2) c((θ4−θ6)/2), c(b/2) s((θ4+θ6)/2)].
   const double cb = std::sqrt(q[0] * q[0] + q[3] * q[3]), sb = std::sqrt(q[1] * q[1] + q[2] * q[2]);
-  const double b = 2.0 * std::atan2(sb, cb);
-  const double sum = 2.0 * std::atan2(q[3], q[0]), diff = 2.0 * std::atan2(-q[1], q[2]);
+  const double b = 2.0 * detail::atan2(sb, cb);
+  const double sum = 2.0 * detail::atan2(q[3], q[0]), diff = 2.0 * detail::atan2(-q[1], q[2]);
   const double ref4 = q_ref ? q_ref[3] : 0.0;
   auto put = [&](int k, double t4, double bb, double t6, std::uint8_t fl) {
     raw[k] = pos;
@@ -773,7 +775,7 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
         us[npos] = u;
         if (w_rev) {
           const double nn = std::sqrt(p1 * p1 + p2 * p2);
-          ws[npos] = {std::atan2(p2, p1), p1 / nn, p2 / nn};
+          ws[npos] = {detail::atan2(p2, p1), p1 / nn, p2 / nn};
         } else {
           ws[npos] = {p1, 1.0, 0.0};
         }
@@ -800,7 +802,7 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
       const double hx = j2.a.dot(xr), hy = j2.a.dot(yr);
       const Vec3 xp = xr - hx * j2.a, yp = yr - hy * j2.a;
       const double c = xp.dot(yp), s = j2.a.dot(xp.cross(yp)), nn = std::sqrt(c * c + s * s);
-      v2 = {std::atan2(s, c), c / nn, s / nn};
+      v2 = {detail::atan2(s, c), c / nn, s / nn};
       p.residual = std::abs(hx - hy) + std::abs(xp.norm() - yp.norm()) + tangent_penalty({us[i], ws[i]});
     } else {
       const Vec3 d = y - x;
@@ -866,7 +868,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       for (double sign : {1.0, -1.0}) {
         if (sign < 0.0 && sD <= 1e-15) break;
         const double c = q50_.c * cD - sign * q50_.s * sD, s = q50_.s * cD + sign * q50_.c * sD;
-        pairs[npair++] = {w1[a], {std::atan2(s, c), c, s}, std::abs(e.at(JointType::Revolute, w1[a])) +
+        pairs[npair++] = {w1[a], {detail::atan2(s, c), c, s}, std::abs(e.at(JointType::Revolute, w1[a])) +
                                                                 tangent_penalty({w1[a]}), flag1};
       }
     }
@@ -936,7 +938,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       const double t4 = feasible_theta4(q_ref ? q_ref[3] : 0.0, x5, target);
       const double sigma = (n.dot(rotate(j5.a, q5, j6.a)) > 0.0) ? 1.0 : -1.0;
       const Vec3 re = rotate(j1.a, neg(q1), X * rotate(j5.a, neg(q5), eperp));
-      const double phi = std::atan2(n.dot(eperp.cross(re)), eperp.dot(re));
+      const double phi = detail::atan2(n.dot(eperp.cross(re)), eperp.dot(re));
       planar(orbit(j4, x5).at(revolute(t4)), target, [&](double q2, double q3, double res) {
         put(q2, q3, t4, sigma * (phi - q2 - s3 * q3 - s4 * t4), res, flag1 | kWristSingular);
       });
@@ -946,7 +948,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
     const Var q6 = unit_angle(v6p.dot(w6p), j6.a.dot(v6p.cross(w6p)));
     // θ2 + s3 θ3 + s4 θ4: the rotation R1ᵀ X R6ᵀ R5ᵀ about n
     const Vec3 r234e = rotate(j1.a, neg(q1), X * rotate(j6.a, neg(q6), rotate(j5.a, neg(q5), eperp)));
-    const double t234 = std::atan2(n.dot(eperp.cross(r234e)), eperp.dot(r234e));
+    const double t234 = detail::atan2(n.dot(eperp.cross(r234e)), eperp.dot(r234e));
     // exp(q2 S2) exp(q3 S3) r4 = exp(−q1 S1) G exp(−q6 S6) exp(−q5 S5) r4 (subproblems 3, 1)
     const Vec3 p4 = orbit(j1, G(orbit(j6, orbit(j5, j4.r).at(neg(q5))).at(neg(q6)))).at(neg(q1));
     planar(j4.r, p4, [&](double q2, double q3, double res) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "../lie/atan2.hpp"
+
 namespace screwkit::ik {
 
 int solve_sin_cos(double a, double b, double c, double* theta, double* cos_theta, double* sin_theta,
@@ -21,7 +23,7 @@ int solve_sin_cos(double a, double b, double c, double* theta, double* cos_theta
   for (int k = 0; k < n; ++k) {
     const double sign = (k == 0) ? 1.0 : -1.0;
     const double s = (a * c + sign * b * d) / r2, co = (b * c - sign * a * d) / r2;
-    theta[k] = std::atan2(s, co);
+    theta[k] = detail::atan2(s, co);
     if (cos_theta) cos_theta[k] = co;
     if (sin_theta) sin_theta[k] = s;
   }
@@ -30,7 +32,7 @@ int solve_sin_cos(double a, double b, double c, double* theta, double* cos_theta
 
 double rotation_angle(const Vec3& k, const Vec3& x, const Vec3& y) noexcept {
   const Vec3 xp = x - k.dot(x) * k, yp = y - k.dot(y) * k;
-  return std::atan2(k.dot(xp.cross(yp)), xp.dot(yp));
+  return detail::atan2(k.dot(xp.cross(yp)), xp.dot(yp));
 }
 
 }  // namespace screwkit::ik

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "atan2.hpp"
 #include "screwkit/lie/so3.hpp"
 
 namespace screwkit::lie {
@@ -56,7 +57,7 @@ Vec3 quat_log(const Vec4& q) noexcept {
   const Vec4 u = (q[0] < 0.0) ? Vec4(-q) : q;  // same rotation, angle ≤ π
   const Vec3 v = u.tail<3>();
   const double sn = v.norm();
-  const double t = 2.0 * std::atan2(sn, u[0]);
+  const double t = 2.0 * screwkit::detail::atan2(sn, u[0]);
   const double f = (sn < 1e-8) ? 2.0 / u[0] : t / sn;
   return f * v;
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "atan2.hpp"
 #include "exp_coefficients.hpp"
 
 namespace screwkit::lie {
@@ -28,7 +29,7 @@ Vec3 log_so3(const Mat3& R) noexcept {
   const Vec3 axis2 = Vec3(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));  // 2 sin θ k
   const double c = 0.5 * (R.trace() - 1.0);
   const double s = 0.5 * axis2.norm();
-  const double t = std::atan2(s, c);
+  const double t = screwkit::detail::atan2(s, c);
   if (c > 0.0) {
     // θ < π/2: the skew part is well conditioned. θ / sin θ by Taylor near 0.
     const double f = (t < 1e-4) ? 1.0 + t * t / 6.0 : t / s;
