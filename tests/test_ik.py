@@ -1032,6 +1032,24 @@ def test_ur5_every_copy_inside_limits():
     check_limit_copies(chain, P, mask, S_l, idx_l)
 
 
+def test_batch_rows_packed_for_any_thread_count():
+    """solve_batch packs the rows of each thread's poses and closes the gaps between threads; a
+    thread that runs out of room (UR5 with +-2 pi limits: up to 512 rows for one pose) makes the
+    batch be solved again. Every thread count gives the rows of solve() per pose, in pose order."""
+    rng = np.random.default_rng(23)
+    for chain, limits in ((robots.get("puma560"), False), (robots.get("ur5"), True)):
+        solver = ik.Solver(chain)
+        T = chain.fk_batch(random_q(chain, rng, 13))
+        expected = [solver.solve(T[i], None, limits)[0] for i in range(len(T))]
+        for m in (0, 1, 5, 13):
+            for threads in (1, 2, 3, 7, 20):
+                S, idx = solver.solve_batch(T[:m], threads, limits)
+                assert S.shape == (len(idx), 6) and S.dtype == np.float64 and idx.dtype == np.intp
+                assert np.array_equal(idx, np.repeat(np.arange(m), [len(e) for e in expected[:m]]))
+                for i in range(m):
+                    assert np.array_equal(S[idx == i], expected[i]), (m, threads, i)
+
+
 def test_sorted_by_distance_to_q_ref():
     rng = np.random.default_rng(15)
     for name, chain, reach in some_arms():

@@ -72,42 +72,42 @@ py::tuple solve_one(const ClosedFormIK& s, py::handle T, py::object q_ref, bool 
 py::tuple solve_many(const ClosedFormIK& s, py::handle Ts, int num_threads, bool limits) {
   const Array A = checked(Ts, "Ts", {-1, 4, 4});
   const py::ssize_t m = A.shape(0);
-  std::vector<Mat4> poses(m);
-  for (py::ssize_t i = 0; i < m; ++i) {
-    poses[i] = ik_pose(rigid(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(A.data() + 16 * i), "Ts",
-                             kPoseTol, i));
-  }
-  // Solve every pose into its own slot of P rows, then pack the rows into the output; poses with
-  // more than P solutions (joint-limit copies) are solved again there.
-  const int P = std::min(s.max_solutions(limits), kFewRows);
-  py::array_t<double> slots = new_array<double>({m * P, 6});
+  using RowMat4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+  auto given = [&A](py::ssize_t i) { return Eigen::Map<const RowMat4>(A.data() + 16 * i); };
+  for (py::ssize_t i = 0; i < m; ++i) rigid(given(i), "Ts", kPoseTol, i);
+  auto pose_at = [&](long i) {
+    Mat4 T = given(i);
+    T.row(3) << 0.0, 0.0, 0.0, 1.0;
+    return ik_pose(T);
+  };
+  // Rows are written packed into an array with room for P per pose (no temporary copies: every
+  // fresh buffer costs its page faults), and the result is a view of its first rows unless most
+  // of them are unused. With more than P solutions for a pose (joint-limit copies), the batch is
+  // solved again into the exact size.
+  const py::ssize_t P = std::min(s.max_solutions(limits), kFewRows);
+  py::array_t<double> out = new_array<double>({m * P, 6});
   std::vector<int> counts(m);
   ik::SolveOptions opt;
   opt.limits = limits;
+  long total;
   {
     py::gil_scoped_release release;
-    ik::solve_batch(s, poses.data(), m, slots.mutable_data(), P, counts.data(), opt, num_threads);
+    total = ik::solve_batch_packed(s, pose_at, m, out.mutable_data(), m * P, counts.data(), opt, num_threads);
   }
-  py::ssize_t total = 0;
-  for (py::ssize_t i = 0; i < m; ++i) total += counts[i];
+  if (total < 0) {
+    out = new_array<double>({-total, 6});
+    py::gil_scoped_release release;
+    total = ik::solve_batch_packed(s, pose_at, m, out.mutable_data(), -total, counts.data(), opt, 1);
+  }
   py::array_t<py::ssize_t> pose_index = new_array<py::ssize_t>({total});
   py::ssize_t* pi = pose_index.mutable_data();
   for (py::ssize_t i = 0; i < m; ++i) pi = std::fill_n(pi, counts[i], i);
-  const double* src = slots.data();
-  py::array_t<double> out = new_array<double>({total, 6});
-  double* dst = out.mutable_data();
-  {
-    py::gil_scoped_release release;
-    for (py::ssize_t i = 0; i < m; ++i) {
-      if (counts[i] <= P) {
-        dst = std::copy_n(src + 6 * P * i, 6 * counts[i], dst);
-      } else {  // more solutions than the slot held (joint-limit copies): solve again in place
-        s.solve(poses[i], dst, counts[i], opt);
-        dst += 6 * counts[i];
-      }
-    }
-  }
-  return py::make_tuple(out, pose_index);
+  if (2 * total >= out.shape(0))  // a view keeps the unused rows alive: only when they are few
+    return py::make_tuple(py::array_t<double>({static_cast<py::ssize_t>(total), py::ssize_t{6}}, out.data(), out),
+                          pose_index);
+  py::array_t<double> packed = new_array<double>({total, 6});
+  std::copy_n(out.data(), 6 * total, packed.mutable_data());
+  return py::make_tuple(packed, pose_index);
 }
 
 }  // namespace

@@ -78,6 +78,27 @@ int main() {
     mismatches += (k != counts[i]) || k == 0;
     for (int r = 0; r < std::min(k, 8) * 6; ++r) mismatches += sols[r] != out[48 * i + r];
   }
+  // solve_batch_packed on 3 threads: the same rows, packed in pose order (no gaps between threads);
+  // with room for 8 rows per pose a solution at a ±π limit (two copies) overflows: −(rows needed),
+  // and one thread with exactly that room fits
+  std::vector<int> packed_counts(50);
+  long total = ik::solve_batch_packed(solver, Ts.data(), 50, out.data(), 50 * 8, packed_counts.data(), {}, 3);
+  long needed = 0;
+  for (int i = 0; i < 50; ++i) needed += solver.solve(Ts[i], sols, 64);
+  mismatches += total != (needed > 50 * 8 ? -needed : needed);
+  std::vector<double> packed(6 * needed);
+  for (const int threads : {3, 1}) {
+    total = ik::solve_batch_packed(solver, Ts.data(), 50, packed.data(), needed, packed_counts.data(), {}, threads);
+    if (total < 0) continue;  // three threads may not fit in the exact room
+    long row = 0;
+    for (int i = 0; i < 50; ++i) {
+      const int k = solver.solve(Ts[i], sols, 64);
+      mismatches += packed_counts[i] != k;
+      for (int r = 0; r < k * 6; ++r) mismatches += packed[6 * row + r] != sols[r];
+      row += k;
+    }
+    mismatches += total != row || total != needed;
+  }
   std::printf("batch mismatches %d\n", mismatches);
   return (allocs == 0 && mismatches == 0) ? 0 : 1;
 }
