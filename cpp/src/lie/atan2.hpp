@@ -1,5 +1,5 @@
 // Internal: a branch-free atan2 within 2 ulp of libm's (tests/cpp/test_atan2.cpp), with no
-// quadrant branches to mispredict: ~13 vs ~23 ns per call in throughput, ~27 vs ~31 ns latency on
+// quadrant branches to mispredict: ~9 vs ~21 ns per call in throughput, ~28 vs ~32 ns latency on
 // the development machine. The closed-form IK makes ~22 atan2 calls per pose. Not public API.
 #pragma once
 
@@ -8,54 +8,46 @@
 
 namespace screwkit::detail {
 
-/// atan2(y, x) by octant reduction to t = min/max ∈ [0, 1], t = c + δ with c = k/8 nearest,
-/// atan t = atan c + atan u, u = (t − c)/(1 + c t), |u| ≤ 1/16, and a degree-11 odd polynomial
-/// (least-squares fit on [0, 0.0656], error 3e-19); zeros, infinities, NaN and extreme scales go to
-/// std::atan2, so the IEEE special cases are unchanged. Errors come from rounding c·max and the
-/// divisions (no FMA in a generic x86-64 build).
+/// atan2(y, x) by octant reduction to t = min/max ∈ [0, 1], t = c + δ with c = k/8 (k from a
+/// single-precision t: the intervals |u| ≤ 0.0656 overlap by more than its error), atan t = atan c +
+/// atan u, u = (t − c)/(1 + c t), and a degree-11 odd polynomial (least-squares fit on |u| ≤ 0.0656,
+/// error 3e-19); the quadrant and atan c come from one table, K π/4 ± atan c as hi + lo. Zeros,
+/// infinities, NaN and |x|, |y| outside (1e-30, 1e30) go to std::atan2 (IEEE special cases
+/// unchanged). Errors come from rounding c·max and the divisions (no FMA in a generic x86-64 build).
 inline double atan2(double y, double x) noexcept {
-  // atan(k/8) = kAtanHi[k] + kAtanLo[k]
-  static constexpr double kAtanHi[9] = {0.0,
-                                        0.12435499454676144,
-                                        0.24497866312686414,
-                                        0.35877067027057225,
-                                        0.4636476090008061,
-                                        0.5585993153435624,
-                                        0.6435011087932844,
-                                        0.7188299996216245,
-                                        0.7853981633974483};
-  static constexpr double kAtanLo[9] = {0.0,
-                                        -3.1253241424539383e-18,
-                                        1.0698755618734451e-17,
-                                        -2.4623815582638635e-17,
-                                        2.2698777452961687e-17,
-                                        -5.4556305485916264e-18,
-                                        1.5834785051444286e-17,
-                                        -2.1478388444456983e-17,
-                                        3.061616997868383e-17};
-  constexpr double kPio4Hi = 0.7853981633974483, kPio4Lo = 3.061616997868383e-17;
+  // kHi[9 q + k] + kLo[9 q + k] = K π/4 + σ atan(k/8) for quadrant q: (K, σ) = (0, +), (2, −) if
+  // |y| > |x|, (4, −) if x < 0, (2, +) if both
+  static constexpr double kHi[36] = {
+      0.0, 0.12435499454676144, 0.24497866312686414, 0.35877067027057225, 0.4636476090008061,
+      0.5585993153435624, 0.6435011087932844, 0.7188299996216245, 0.7853981633974483,
+      1.5707963267948966, 1.446441332248135, 1.3258176636680326, 1.2120256565243244, 1.1071487177940904,
+      1.0121970114513341, 0.9272952180016122, 0.8519663271732721, 0.7853981633974483,
+      3.141592653589793, 3.017237659043032, 2.896613990462929, 2.782821983319221, 2.677945044588987,
+      2.5829933382462307, 2.498091544796509, 2.4227626539681686, 2.356194490192345,
+      1.5707963267948966, 1.695151321341658, 1.8157749899217608, 1.9295669970654687, 2.0344439357957027,
+      2.129395642138459, 2.214297435588181, 2.289626326416521, 2.356194490192345};
+  static constexpr double kLo[36] = {
+      0.0, -3.1253241424539383e-18, 1.0698755618734451e-17, -2.4623815582638635e-17, 2.2698777452961687e-17,
+      -5.4556305485916264e-18, 1.5834785051444286e-17, -2.1478388444456983e-17, 3.061616997868383e-17,
+      6.123233995736766e-17, 9.211323971545052e-17, -8.824429373951136e-17, 3.034500430874847e-17, 9.40447137356638e-17,
+      6.668797050595929e-17, 4.5397554905923374e-17, -2.831157406069101e-17, 3.061616997868383e-17,
+      1.2246467991473532e-16, -6.869902525221314e-17, 1.950326511428876e-16, 9.157734426611613e-17, 1.5527705369303147e-16,
+      1.2792031046332694e-16, -4.392407599224622e-18, 1.439430683591923e-16, 9.184850993605148e-17,
+      6.123233995736766e-17, 3.0351440199284805e-17, -1.133563127078463e-17, 9.211967560598685e-17, 2.841996617907152e-17,
+      5.577670940877603e-17, 1.880894274713276e-16, 3.975395151291068e-17, 9.184850993605148e-17};
+  static constexpr double kSigma[4] = {1.0, -1.0, -1.0, 1.0};
   const double ax = std::abs(x), ay = std::abs(y);
   const double num = std::min(ax, ay), den = std::max(ax, ay);
-  if (!(den > 1e-300 && den < 1e300 && ay == ay)) return std::atan2(y, x);  // ay == ay: y is not NaN
-  // k = round(8 num/den) by comparisons with the midpoints (2j − 1)/16: no division on the critical path
-  int k = 0;
-  for (int j = 1; j <= 8; ++j) k += static_cast<int>(num > (0.125 * j - 0.0625) * den);
+  if (!(den > 1e-30 && den < 1e30 && ay == ay)) return std::atan2(y, x);
+  const int k = static_cast<int>(static_cast<float>(num) / static_cast<float>(den) * 8.0f + 0.5f);
   const double c = 0.125 * k;
   const double u = (num - c * den) / (den + c * num), s = u * u, s2 = s * s;
-  // Estrin's scheme for u (1 + s P(s)), P of degree 4
   const double p = u + u * s *
                            ((-0.3333333333333305 + s * 0.19999999999078225) +
                             s2 * ((-0.14285713304356742 + s * 0.1111065380217993) - s2 * 0.0899393079437302));
-  // atan2 = K π/4 + σ atan(num/den) with (K, σ) = (0, +), (2, −) if |y| > |x|, (4, −) if x < 0, (2, +) if
-  // both; looked up by index, since random quadrants would mispredict branches.
-  static constexpr double kQuarters[4] = {0.0, 2.0, 4.0, 2.0}, kSigma[4] = {1.0, -1.0, -1.0, 1.0};
   const int quadrant = static_cast<int>(ay > ax) + 2 * static_cast<int>(x < 0.0);
-  const double quarters = kQuarters[quadrant], sigma = kSigma[quadrant];
-  const double big = quarters * kPio4Hi, small = sigma * kAtanHi[k];
-  const double hi = big + small;
-  const double err = (big - hi) + small;  // exact (Fast2Sum: |big| ≥ |small| or big = 0)
-  const double r = hi + (err + quarters * kPio4Lo + sigma * (kAtanLo[k] + p));
-  return std::copysign(r, y);
+  const int i = 9 * quadrant + k;
+  return std::copysign(kHi[i] + (kLo[i] + kSigma[quadrant] * p), y);
 }
 
 }  // namespace screwkit::detail
