@@ -28,6 +28,9 @@ find_package(Threads REQUIRED)
 target_link_libraries(screwkit PUBLIC Eigen3::Eigen Threads::Threads)  # threads: ik/batch.hpp
 target_compile_features(screwkit PUBLIC cxx_std_17)
 target_compile_options(screwkit PRIVATE -Wall -Wextra -Wpedantic)
+# Linked into a shared object (the Python extension, or a user's), default visibility would make
+# every call between screwkit's own functions an interposable PLT call and every table a GOT load.
+set_target_properties(screwkit PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 set_target_properties(screwkit PROPERTIES EXPORT_NAME screwkit)
 
 install(TARGETS screwkit EXPORT screwkitTargets

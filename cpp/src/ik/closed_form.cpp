@@ -650,7 +650,10 @@ int ClosedFormIK::wrist(const Vec4& q, const double* q_ref, const Raw& pos, Raw*
   // b = θ5 + β, is [c(b/2) c((θ4+θ6)/2), −s(b/2) s((θ4−θ6)/2), s(b/2) c((θ4−θ6)/2), c(b/2) s((θ4+θ6)/2)].
   const double cb = std::sqrt(q[0] * q[0] + q[3] * q[3]), sb = std::sqrt(q[1] * q[1] + q[2] * q[2]);
   const double b = 2.0 * detail::atan2(sb, cb);
-  const double sum = 2.0 * detail::atan2(q[3], q[0]), diff = 2.0 * detail::atan2(-q[1], q[2]);
+  const double ys[2] = {q[3], -q[1]}, xs[2] = {q[0], q[2]};
+  double half[2];
+  detail::atan2_pair(ys, xs, half);
+  const double sum = 2.0 * half[0], diff = 2.0 * half[1];
   const double ref4 = q_ref ? q_ref[3] : 0.0;
   auto put = [&](int k, double t4, double bb, double t6, std::uint8_t fl) {
     raw[k] = pos;

@@ -20,12 +20,16 @@ int solve_sin_cos(double a, double b, double c, double* theta, double* cos_theta
   // root is ~√ε); returning their midpoint leaves an equation residual below 1e-14·r.
   const int n = (disc <= 1e-14 * r2) ? 1 : 2;
   const double d = std::sqrt(disc);
-  for (int k = 0; k < n; ++k) {
+  double s[2], co[2], th[2];
+  for (int k = 0; k < 2; ++k) {
     const double sign = (k == 0) ? 1.0 : -1.0;
-    const double s = (a * c + sign * b * d) / r2, co = (b * c - sign * a * d) / r2;
-    theta[k] = detail::atan2(s, co);
-    if (cos_theta) cos_theta[k] = co;
-    if (sin_theta) sin_theta[k] = s;
+    s[k] = (a * c + sign * b * d) / r2, co[k] = (b * c - sign * a * d) / r2;
+  }
+  detail::atan2_pair(s, co, th);  // both roots at the cost of about one
+  for (int k = 0; k < n; ++k) {
+    theta[k] = th[k];
+    if (cos_theta) cos_theta[k] = co[k];
+    if (sin_theta) sin_theta[k] = s[k];
   }
   return n;
 }
