@@ -645,35 +645,46 @@ int ClosedFormIK::wrist_oblique(const Mat3& R, const double* q_ref, const Raw& p
   return m;
 }
 
-int ClosedFormIK::wrist(const Vec4& q, const double* q_ref, const Raw& pos, Raw* raw) const {
+int ClosedFormIK::wrist(const Vec4* q, const Raw* pos, int m, const double* q_ref, Raw* raw) const {
   // Aydın–Kucuk eqs. (42)–(44): in the wrist frame, q = q(Wᵀ R456 W Ry(β)) = q(Rz(θ4) Ry(b) Rz(θ6)),
   // b = θ5 + β, is [c(b/2) c((θ4+θ6)/2), −s(b/2) s((θ4−θ6)/2), s(b/2) c((θ4−θ6)/2), c(b/2) s((θ4+θ6)/2)].
-  const double cb = std::sqrt(q[0] * q[0] + q[3] * q[3]), sb = std::sqrt(q[1] * q[1] + q[2] * q[2]);
-  const double b = 2.0 * detail::atan2(sb, cb);
-  const double ys[2] = {q[3], -q[1]}, xs[2] = {q[0], q[2]};
-  double half[2];
-  detail::atan2_pair(ys, xs, half);
-  const double sum = 2.0 * half[0], diff = 2.0 * half[1];
+  // The m ≤ 2 positioning branches are done together: their atan2 calls go in pairs.
+  double cb[2], sb[2], b[2], sum[2], diff[2];
+  for (int i = 0; i < m; ++i) {
+    cb[i] = std::sqrt(q[i][0] * q[i][0] + q[i][3] * q[i][3]), sb[i] = std::sqrt(q[i][1] * q[i][1] + q[i][2] * q[i][2]);
+  }
+  if (m == 2) {
+    detail::atan2_pair(sb, cb, b);
+  } else {
+    b[0] = detail::atan2(sb[0], cb[0]);
+  }
+  for (int i = 0; i < m; ++i) {
+    const double ys[2] = {q[i][3], -q[i][1]}, xs[2] = {q[i][0], q[i][2]};
+    double half[2];
+    detail::atan2_pair(ys, xs, half);
+    b[i] *= 2.0, sum[i] = 2.0 * half[0], diff[i] = 2.0 * half[1];
+  }
   const double ref4 = q_ref ? q_ref[3] : 0.0;
-  auto put = [&](int k, double t4, double bb, double t6, std::uint8_t fl) {
-    raw[k] = pos;
-    raw[k].q[3] = t4;
-    raw[k].q[4] = bb - beta_;
-    raw[k].q[5] = t6;
-    raw[k].flags |= fl;
+  int n = 0;
+  auto put = [&](int i, double t4, double bb, double t6, std::uint8_t fl) {
+    raw[n] = pos[i];
+    raw[n].q[3] = t4;
+    raw[n].q[4] = bb - beta_;
+    raw[n].q[5] = t6;
+    raw[n++].flags |= fl;
   };
-  if (sb <= 1e-13) {  // b = 0: only θ4 + θ6 is determined
-    put(0, ref4, b, sum - ref4, kWristSingular);
-    return 1;
+  for (int i = 0; i < m; ++i) {
+    if (sb[i] <= 1e-13) {  // b = 0: only θ4 + θ6 is determined
+      put(i, ref4, b[i], sum[i] - ref4, kWristSingular);
+    } else if (cb[i] <= 1e-13) {  // b = π: only θ4 − θ6 is determined
+      put(i, ref4, b[i], ref4 - diff[i], kWristSingular);
+    } else {
+      const double t4 = 0.5 * (sum[i] + diff[i]), t6 = 0.5 * (sum[i] - diff[i]);
+      put(i, t4, b[i], t6, 0);
+      put(i, t4 + M_PI, -b[i], t6 + M_PI, 0);
+    }
   }
-  if (cb <= 1e-13) {  // b = π: only θ4 − θ6 is determined
-    put(0, ref4, b, ref4 - diff, kWristSingular);
-    return 1;
-  }
-  const double t4 = 0.5 * (sum + diff), t6 = 0.5 * (sum - diff);
-  put(0, t4, b, t6, 0);
-  put(1, t4 + M_PI, -b, t6 + M_PI, 0);
-  return 2;
+  return n;
 }
 
 int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) const {
@@ -790,35 +801,60 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
   // The wrist rotation by quaternion-vector algebra (Aydın–Kucuk eq. 15): q456 = q123* q_T q_M*.
   const Vec4 qTM = lie::quat_mul(lie::quat_from_matrix(T.topLeftCorner<3, 3>()), home_conj_);
   const Orbit ox{centre_orbit_.type, centre_orbit_.o0, centre_orbit_.o1, centre_orbit_.o2};
+  // Branches in pairs, so that their atan2 calls (θ2, the wrist) go in pairs.
   int nraw = 0;
-  for (int i = 0; i < npos; ++i) {
-    const Vec3 x = ox.at(us[i]), y = oy.at(ws[i]);
-    Raw p{};
-    p.flags = fl[i];
-    p.q[2] = us[i].q;
-    p.q[0] = -ws[i].q;
-    const Var w1{-ws[i].q, ws[i].c, -ws[i].s};
-    Var v2;
-    if (j2.type == JointType::Revolute) {
-      // subproblem 1 about axis 2, with the invariants' mismatch as the residual
-      const Vec3 xr = x - j2.r, yr = y - j2.r;
-      const double hx = j2.a.dot(xr), hy = j2.a.dot(yr);
-      const Vec3 xp = xr - hx * j2.a, yp = yr - hy * j2.a;
-      const double c = xp.dot(yp), s = j2.a.dot(xp.cross(yp)), nn = std::sqrt(c * c + s * s);
-      v2 = {detail::atan2(s, c), c / nn, s / nn};
-      p.residual = std::abs(hx - hy) + std::abs(xp.norm() - yp.norm()) + tangent_penalty({us[i], ws[i]});
-    } else {
-      const Vec3 d = y - x;
-      v2 = {j2.a.dot(d), 1.0, 0.0};
-      p.residual = (d - v2.q * j2.a).norm() + tangent_penalty({us[i], ws[i]});
+  for (int i0 = 0; i0 < npos; i0 += 2) {
+    const int m = std::min(2, npos - i0);
+    Raw p[2]{};
+    Vec4 q456[2];
+    double c2[2], s2[2];
+    for (int h = 0; h < m; ++h) {
+      const int i = i0 + h;
+      const Vec3 x = ox.at(us[i]), y = oy.at(ws[i]);
+      p[h].flags = fl[i];
+      p[h].q[2] = us[i].q;
+      p[h].q[0] = -ws[i].q;
+      if (j2.type == JointType::Revolute) {
+        // subproblem 1 about axis 2, with the invariants' mismatch as the residual
+        const Vec3 xr = x - j2.r, yr = y - j2.r;
+        const double hx = j2.a.dot(xr), hy = j2.a.dot(yr);
+        const Vec3 xp = xr - hx * j2.a, yp = yr - hy * j2.a;
+        c2[h] = xp.dot(yp), s2[h] = j2.a.dot(xp.cross(yp));
+        p[h].residual = std::abs(hx - hy) + std::abs(xp.norm() - yp.norm()) + tangent_penalty({us[i], ws[i]});
+      } else {
+        const Vec3 d = y - x;
+        p[h].q[1] = j2.a.dot(d);
+        p[h].residual = (d - p[h].q[1] * j2.a).norm() + tangent_penalty({us[i], ws[i]});
+      }
     }
-    p.q[1] = v2.q;
-    const Vec4 q123 = lie::quat_mul(lie::quat_mul(joint_quat(j1, w1), joint_quat(j2, v2)), joint_quat(j3, us[i]));
-    for (int k = 0; k < 3; ++k)
-      if (ax_[k].type == JointType::Prismatic) p.q[k] *= scale_;
-    const Vec4 q456 = lie::quat_mul(lie::quat_conj(q123), qTM);
-    nraw += oblique_wrist_ ? wrist_oblique(lie::quat_to_matrix(q456), q_ref, p, raw + nraw)
-                           : wrist(lie::quat_mul(lie::quat_mul(wrist_conj_, q456), wrist_beta_), q_ref, p, raw + nraw);
+    if (j2.type == JointType::Revolute) {
+      double t2[2];
+      if (m == 2) {
+        detail::atan2_pair(s2, c2, t2);
+      } else {
+        t2[0] = detail::atan2(s2[0], c2[0]);
+      }
+      for (int h = 0; h < m; ++h) p[h].q[1] = t2[h];
+    }
+    for (int h = 0; h < m; ++h) {
+      const int i = i0 + h;
+      Var v2{p[h].q[1], 1.0, 0.0};
+      if (j2.type == JointType::Revolute) {
+        const double nn = std::sqrt(c2[h] * c2[h] + s2[h] * s2[h]);
+        v2.c = c2[h] / nn, v2.s = s2[h] / nn;
+      }
+      const Var w1{-ws[i].q, ws[i].c, -ws[i].s};
+      const Vec4 q123 = lie::quat_mul(lie::quat_mul(joint_quat(j1, w1), joint_quat(j2, v2)), joint_quat(j3, us[i]));
+      for (int k = 0; k < 3; ++k)
+        if (ax_[k].type == JointType::Prismatic) p[h].q[k] *= scale_;
+      q456[h] = lie::quat_mul(lie::quat_conj(q123), qTM);
+    }
+    if (oblique_wrist_) {
+      for (int h = 0; h < m; ++h) nraw += wrist_oblique(lie::quat_to_matrix(q456[h]), q_ref, p[h], raw + nraw);
+    } else {
+      for (int h = 0; h < m; ++h) q456[h] = lie::quat_mul(lie::quat_mul(wrist_conj_, q456[h]), wrist_beta_);
+      nraw += wrist(q456, p, m, q_ref, raw + nraw);
+    }
   }
   return nraw;
 }

@@ -91,8 +91,9 @@ class ClosedFormIK {
   };
   int solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) const;
   int solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) const;
-  // orthogonal (Euler) wrist from the quaternion of Wᵀ R456 W Ry(β); oblique wrist by subproblems
-  int wrist(const Vec4& q, const double* q_ref, const Raw& pos, Raw* raw) const;
+  // orthogonal (Euler) wrist from the quaternions of Wᵀ R456 W Ry(β) of m ≤ 2 positioning branches
+  // pos[0..m); oblique wrist by subproblems
+  int wrist(const Vec4* q, const Raw* pos, int m, const double* q_ref, Raw* raw) const;
   int wrist_oblique(const Mat3& R456, const double* q_ref, const Raw& pos, Raw* raw) const;
   // Newton refinement on the full forward kinematics (joint `fixed`, if ≥ 0, held: a free angle);
   // true when fk(q) then matches T to 1e-10.
