@@ -800,9 +800,14 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
 
   // The wrist rotation by quaternion-vector algebra (Aydın–Kucuk eq. 15): q456 = q123* q_T q_M*.
   const Vec4 qTM = lie::quat_mul(lie::quat_from_matrix(T.topLeftCorner<3, 3>()), home_conj_);
+  // the orthogonal wrist takes W* q456 Ry(β) = (q123 W)* (q_T q_M* Ry(β)), W = wrist_conj_*
+  const Vec4 right = oblique_wrist_ ? qTM : lie::quat_mul(qTM, wrist_beta_);
+  const Vec4 wc = oblique_wrist_ ? Vec4(1.0, 0.0, 0.0, 0.0) : lie::quat_conj(wrist_conj_);
   const Orbit ox{centre_orbit_.type, centre_orbit_.o0, centre_orbit_.o1, centre_orbit_.o2};
   // Branches in pairs, so that their atan2 calls (θ2, the wrist) go in pairs.
   int nraw = 0;
+  Vec3 y = Vec3::Zero();  // the orbit point and quaternion of joint 1, shared by branches with the same w
+  Vec4 q1 = Vec4::Zero();
   for (int i0 = 0; i0 < npos; i0 += 2) {
     const int m = std::min(2, npos - i0);
     Raw p[2]{};
@@ -810,7 +815,8 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
     double c2[2], s2[2];
     for (int h = 0; h < m; ++h) {
       const int i = i0 + h;
-      const Vec3 x = ox.at(us[i]), y = oy.at(ws[i]);
+      if (i == 0 || ws[i].q != ws[i - 1].q) y = oy.at(ws[i]);  // branches come in pairs sharing w
+      const Vec3 x = ox.at(us[i]);
       p[h].flags = fl[i];
       p[h].q[2] = us[i].q;
       p[h].q[0] = -ws[i].q;
@@ -843,16 +849,16 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
         const double nn = std::sqrt(c2[h] * c2[h] + s2[h] * s2[h]);
         v2.c = c2[h] / nn, v2.s = s2[h] / nn;
       }
-      const Var w1{-ws[i].q, ws[i].c, -ws[i].s};
-      const Vec4 q123 = lie::quat_mul(lie::quat_mul(joint_quat(j1, w1), joint_quat(j2, v2)), joint_quat(j3, us[i]));
+      if (i == 0 || ws[i].q != ws[i - 1].q) q1 = joint_quat(j1, {-ws[i].q, ws[i].c, -ws[i].s});
+      const Vec4 q3w = oblique_wrist_ ? joint_quat(j3, us[i]) : lie::quat_mul(joint_quat(j3, us[i]), wc);
+      const Vec4 q123w = lie::quat_mul(lie::quat_mul(q1, joint_quat(j2, v2)), q3w);
       for (int k = 0; k < 3; ++k)
         if (ax_[k].type == JointType::Prismatic) p[h].q[k] *= scale_;
-      q456[h] = lie::quat_mul(lie::quat_conj(q123), qTM);
+      q456[h] = lie::quat_mul(lie::quat_conj(q123w), right);
     }
     if (oblique_wrist_) {
       for (int h = 0; h < m; ++h) nraw += wrist_oblique(lie::quat_to_matrix(q456[h]), q_ref, p[h], raw + nraw);
     } else {
-      for (int h = 0; h < m; ++h) q456[h] = lie::quat_mul(lie::quat_mul(wrist_conj_, q456[h]), wrist_beta_);
       nraw += wrist(q456, p, m, q_ref, raw + nraw);
     }
   }
