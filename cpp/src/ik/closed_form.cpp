@@ -648,40 +648,41 @@ int ClosedFormIK::wrist_oblique(const Mat3& R, const double* q_ref, const Raw& p
 int ClosedFormIK::wrist(const Vec4* q, const Raw* pos, int m, const double* q_ref, Raw* raw) const {
   // Aydın–Kucuk eqs. (42)–(44): in the wrist frame, q = q(Wᵀ R456 W Ry(β)) = q(Rz(θ4) Ry(b) Rz(θ6)),
   // b = θ5 + β, is [c(b/2) c((θ4+θ6)/2), −s(b/2) s((θ4−θ6)/2), s(b/2) c((θ4−θ6)/2), c(b/2) s((θ4+θ6)/2)].
-  // The m ≤ 2 positioning branches are done together: their atan2 calls go in pairs.
-  double cb[2], sb[2], b[2], sum[2], diff[2];
+  // So θ4 and θ6 are the arguments of (q0 + i q3)(q2 ∓ i q1) (in (−π, π] directly), b/2 that of
+  // cb + i sb. The m ≤ 2 positioning branches are done together: their atan2 calls go in pairs.
+  double cb[2], sb[2], b[2], t4[2], t6[2];
   for (int i = 0; i < m; ++i) {
     cb[i] = std::sqrt(q[i][0] * q[i][0] + q[i][3] * q[i][3]), sb[i] = std::sqrt(q[i][1] * q[i][1] + q[i][2] * q[i][2]);
+    const double re4 = q[i][0] * q[i][2] + q[i][3] * q[i][1], im4 = q[i][3] * q[i][2] - q[i][0] * q[i][1];
+    const double re6 = q[i][0] * q[i][2] - q[i][3] * q[i][1], im6 = q[i][3] * q[i][2] + q[i][0] * q[i][1];
+    const double ys[2] = {im4, im6}, xs[2] = {re4, re6};
+    double th[2];
+    detail::atan2_pair(ys, xs, th);
+    t4[i] = th[0], t6[i] = th[1];
   }
   if (m == 2) {
     detail::atan2_pair(sb, cb, b);
   } else {
     b[0] = detail::atan2(sb[0], cb[0]);
   }
-  for (int i = 0; i < m; ++i) {
-    const double ys[2] = {q[i][3], -q[i][1]}, xs[2] = {q[i][0], q[i][2]};
-    double half[2];
-    detail::atan2_pair(ys, xs, half);
-    b[i] *= 2.0, sum[i] = 2.0 * half[0], diff[i] = 2.0 * half[1];
-  }
   const double ref4 = q_ref ? q_ref[3] : 0.0;
   int n = 0;
-  auto put = [&](int i, double t4, double bb, double t6, std::uint8_t fl) {
+  auto put = [&](int i, double a4, double bb, double a6, std::uint8_t fl) {
     raw[n] = pos[i];
-    raw[n].q[3] = t4;
+    raw[n].q[3] = a4;
     raw[n].q[4] = bb - beta_;
-    raw[n].q[5] = t6;
+    raw[n].q[5] = a6;
     raw[n++].flags |= fl;
   };
   for (int i = 0; i < m; ++i) {
+    b[i] *= 2.0;
     if (sb[i] <= 1e-13) {  // b = 0: only θ4 + θ6 is determined
-      put(i, ref4, b[i], sum[i] - ref4, kWristSingular);
+      put(i, ref4, b[i], 2.0 * detail::atan2(q[i][3], q[i][0]) - ref4, kWristSingular);
     } else if (cb[i] <= 1e-13) {  // b = π: only θ4 − θ6 is determined
-      put(i, ref4, b[i], ref4 - diff[i], kWristSingular);
+      put(i, ref4, b[i], ref4 - 2.0 * detail::atan2(-q[i][1], q[i][2]), kWristSingular);
     } else {
-      const double t4 = 0.5 * (sum[i] + diff[i]), t6 = 0.5 * (sum[i] - diff[i]);
-      put(i, t4, b[i], t6, 0);
-      put(i, t4 + M_PI, -b[i], t6 + M_PI, 0);
+      put(i, t4[i], b[i], t6[i], 0);
+      put(i, t4[i] - std::copysign(M_PI, t4[i]), -b[i], t6[i] - std::copysign(M_PI, t6[i]), 0);  // the flip, +π
     }
   }
   return n;
@@ -1060,8 +1061,8 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
   int nkept = 0;
   for (int i = 0; i < nraw; ++i) {
     double* q = raw[i].q;
-    for (int j = 0; j < n; ++j)
-      if (ax_[j].type == JointType::Revolute) q[j] = wrap_pi(q[j]);
+    for (int j = 0; j < n; ++j)  // the solvers' angles are mostly in range already
+      if (ax_[j].type == JointType::Revolute && !(q[j] > -M_PI && q[j] <= M_PI)) q[j] = wrap_pi(q[j]);
     if (raw[i].residual + defect_ > 1e-13) {  // refined on the full forward kinematics, or dropped
       // a wrist-singular branch keeps θ4; if no solution has that θ4 (the pose is only nearly
       // singular), all joints move
