@@ -91,5 +91,6 @@ py::array_t<double> to_numpy(const M& m) {
 void bind_lie(py::module_& m);
 void bind_kinematics(py::module_& m);
 void bind_ik(py::module_& m);
+void bind_poly(py::module_& m);
 
 }  // namespace screwkit::bind

@@ -7,4 +7,6 @@ PYBIND11_MODULE(_core, m) {
   screwkit::bind::bind_kinematics(m);
   auto ik = m.def_submodule("ik", "closed-form inverse kinematics");
   screwkit::bind::bind_ik(ik);
+  auto poly = m.def_submodule("poly", "resultants, matrix-polynomial eigenvalues, homotopy continuation");
+  screwkit::bind::bind_poly(poly);
 }

@@ -1,0 +1,102 @@
+#include <pybind11/complex.h>
+#include <pybind11/stl.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "convert.hpp"
+#include "screwkit/poly/elimination.hpp"
+#include "screwkit/poly/homotopy.hpp"
+
+namespace screwkit::bind {
+
+using py::arg;
+
+namespace {
+
+using ArrayC = py::array_t<std::complex<double>, py::array::c_style | py::array::forcecast>;
+
+/// A finite 2-D float64 array (any shape) as an Eigen matrix.
+Eigen::MatrixXd as_matrix(const py::handle& obj, const char* name) {
+  const Array a = checked(obj, name, {-1, -1});
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(a.data(), a.shape(0),
+                                                                                                  a.shape(1));
+}
+
+template <class F>
+auto value_errors(F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+}  // namespace
+
+void bind_poly(py::module_& m) {
+  m.def(
+      "sylvester_resultant",
+      [](py::handle p, py::handle q) {
+        const Eigen::MatrixXd P = as_matrix(p, "p"), Q = as_matrix(q, "q");
+        const Eigen::VectorXd r = value_errors([&] { return poly::sylvester_resultant(P, Q); });
+        py::array_t<double> out = new_array<double>({r.size()});
+        std::copy(r.data(), r.data() + r.size(), out.mutable_data());
+        return out;
+      },
+      arg("p"), arg("q"),
+      "Res_y(P, Q)(x) for P(x, y) = sum p[i, j] x^i y^j: coefficients in increasing powers of x.");
+  m.def(
+      "sylvester_matrix",
+      [](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+        return value_errors([&] { return poly::sylvester_matrix(a, b); });
+      },
+      arg("a"), arg("b"), "The Sylvester matrix of a(y), b(y) (coefficients in increasing powers).");
+  m.def(
+      "matrix_polynomial_eigen",
+      [](const std::vector<py::handle>& mats, double inf_tol) {
+        std::vector<Eigen::MatrixXd> M;
+        for (size_t k = 0; k < mats.size(); ++k) M.push_back(as_matrix(mats[k], ("M[" + std::to_string(k) + "]").c_str()));
+        const poly::MatrixPolynomialEigen e = value_errors([&] { return poly::matrix_polynomial_eigen(M, inf_tol); });
+        return py::make_tuple(e.values, e.vectors, e.infinite);
+      },
+      arg("M"), arg("inf_tol") = 1e-12,
+      "(values, vectors, n_infinite) of (M[0] + x M[1] + ... + x^d M[d]) v = 0.");
+  m.def(
+      "solve_homotopy",
+      [](const std::vector<std::pair<py::handle, py::handle>>& system, std::uint64_t seed, double tol) {
+        std::vector<poly::Polynomial> F;
+        const py::ssize_t n = static_cast<py::ssize_t>(system.size());
+        for (py::ssize_t i = 0; i < n; ++i) {
+          const std::string label = "system[" + std::to_string(i) + "]";
+          const ArrayC c = ArrayC::ensure(system[i].first);
+          const Array e = checked(system[i].second, (label + " exponents").c_str(), {-1, n});
+          if (!c || c.ndim() != 1 || c.shape(0) != e.shape(0))
+            throw py::value_error(label + ": coefficients must be a (T,) array matching the (T, n) exponents");
+          poly::Polynomial f{Eigen::Map<const Eigen::VectorXcd>(c.data(), c.shape(0)), Eigen::MatrixXi(e.shape(0), n)};
+          for (py::ssize_t t = 0; t < e.shape(0); ++t)
+            for (py::ssize_t j = 0; j < n; ++j) {
+              const double v = e.data()[t * n + j];
+              if (v != std::floor(v)) throw py::value_error(label + ": exponents must be integers");
+              f.exps(t, j) = static_cast<int>(v);
+            }
+          F.push_back(std::move(f));
+        }
+        poly::HomotopyOptions opt;
+        opt.seed = seed;
+        opt.tol = tol;
+        poly::HomotopyResult r;
+        {
+          py::gil_scoped_release release;
+          r = value_errors([&] { return poly::solve_homotopy(F, opt); });
+        }
+        std::vector<int> ends;
+        for (const poly::PathEnd e : r.ends) ends.push_back(static_cast<int>(e));
+        return py::make_tuple(Eigen::MatrixXcd(r.solutions.transpose()), ends, r.residuals, r.steps);
+      },
+      arg("system"), arg("seed") = 1, arg("tol") = 1e-10,
+      "Total-degree homotopy: (endpoints (paths, n), ends (0 finite, 1 infinity, 2 failed), residuals, steps).");
+}
+
+}  // namespace screwkit::bind
