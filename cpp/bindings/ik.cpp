@@ -3,6 +3,7 @@
 
 #include "convert.hpp"
 #include "screwkit/ik/batch.hpp"
+#include "screwkit/ik/general_6r.hpp"
 #include "screwkit/lie/quaternion.hpp"
 
 namespace screwkit::bind {
@@ -125,6 +126,27 @@ void bind_ik(py::module_& m) {
 
   m.def("classify", [](const Chain& c) { return ik::classify(c); }, arg("chain"),
         "The closed-form IK family of a chain (axes parallel / intersecting to 1e-9).");
+
+  py::class_<ik::General6R>(m, "General6R", "General 6R inverse kinematics by Raghavan–Roth elimination.")
+      .def(py::init([](const Chain& c) {
+             try {
+               return ik::General6R(c);
+             } catch (const std::invalid_argument& e) {
+               throw py::value_error(e.what());
+             }
+           }),
+           arg("chain"))
+      .def(
+          "solve",
+          [](const ik::General6R& g, py::handle T) {
+            const Mat4 Tm = ik_pose(as_pose(T, "T", kPoseTol));
+            double buf[6 * 16];
+            const int k = g.solve(Tm, buf, 16);
+            py::array_t<double> out = new_array<double>({k, 6});
+            std::copy(buf, buf + 6 * k, out.mutable_data());
+            return out;
+          },
+          arg("T"), "All real solutions (k ≤ 16, 6), each fk-verified to 1e-10; angles in (−π, π].");
 
   py::class_<ClosedFormIK>(m, "Solver", R"doc(Closed-form inverse kinematics for one chain.
 

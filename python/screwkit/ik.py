@@ -35,9 +35,9 @@ from typing import Optional, Tuple
 import numpy as np
 
 from ._core import Chain
-from ._core.ik import Classification, Solver, classify
+from ._core.ik import Classification, General6R, Solver, classify
 
-__all__ = ["Classification", "Solver", "classify", "solve", "solve_batch"]
+__all__ = ["Classification", "General6R", "Solver", "classify", "general_6r", "solve", "solve_batch"]
 
 
 def _solver(chain: Chain) -> Solver:
@@ -64,3 +64,26 @@ def solve_batch(chain: Chain, Ts, num_threads: int = 0, limits: bool = True) -> 
 
     Returns (solutions (K, 6), pose_index (K,)): row i solves Ts[pose_index[i]]."""
     return _solver(chain).solve_batch(Ts, num_threads, limits)
+
+
+def general_6r(chain: Chain, T) -> np.ndarray:
+    """All real solutions (k <= 16, 6) of a 6R chain for the pose T by Raghavan–Roth elimination
+    (any geometry; angles in (-pi, pi], joint limits not applied), each fk-verified to 1e-10.
+
+    The 14 equations A(theta3) X45 = B X12 (the third and fourth columns of
+    Rz(theta3) G4 Rz(theta4) G5 Rz(theta5) G6 = G3^-1 Rz(-theta2) G2^-1 Rz(-theta1) G1^-1 T G7^-1 and the
+    8 made from them) are fitted exactly from samples on a grid of angles; the left null space of B,
+    half-angle tangents and one multiplication by x4 give a 12 x 12 quadratic matrix polynomial in
+    x3, solved as a 24 x 24 generalized eigenproblem; the other joints come from its eigenvectors,
+    B X12 = A X45 and the remaining rotation, and every candidate is Newton-polished on fk.
+
+    Chains with a closed-form family (``classify(chain).family != 'none'``: Pieper arms, parallel
+    axes, the PUMA, UR arms) make the elimination degenerate; they are solved in closed form here.
+    Other special geometry the elimination cannot handle raises ValueError (a self-check at set-up)."""
+    if classify(chain).family != "none":
+        return solve(chain, T, limits=False)
+    solver = getattr(chain, "_general_6r", None)
+    if solver is None:
+        solver = General6R(chain)
+        chain._general_6r = solver
+    return solver.solve(T)

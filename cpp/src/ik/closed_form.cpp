@@ -472,7 +472,7 @@ Classification classify_direct(const Chain& chain, double tol, int* cost) {
   }
   c.name = "none";
   c.detail = "no closed-form family: axes 4, 5, 6 do not meet in a point and no three consecutive axes 2, 3, 4 "
-             "(or 3, 4, 5) are parallel; use the general 6R solver (not yet available)";
+             "(or 3, 4, 5) are parallel; use the general 6R solver (ik.general_6r, screwkit::ik::General6R)";
   return c;
 }
 

@@ -1,0 +1,45 @@
+// Inverse kinematics of a general 6R chain by Raghavan–Roth elimination (Roth's slides; Manocha–
+// Canny's eigenvalue form): all real solutions, up to 16.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "screwkit/kinematics/chain.hpp"
+
+namespace screwkit::ik {
+
+/// General 6R inverse kinematics. With joint frames F_i (z along axis i at home), the chain is
+/// T = G1 Rz(θ1) G2 Rz(θ2) … G6 Rz(θ6) G7, so Rz(θ3) G4 Rz(θ4) G5 Rz(θ5) G6 = G3⁻¹ Rz(−θ2) G2⁻¹
+/// Rz(−θ1) G1⁻¹ T G7⁻¹ Rz(−θ6); its third and fourth columns l, p are free of θ6. These 6
+/// equations and the 8 made from them (p·p, p·l, p × l, (p·p) l − 2 (p·l) p) read
+/// A(θ3) X45 = B X12 with X45 = (s4 s5, s4 c5, c4 s5, c4 c5, s4, c4, s5, c5, 1), X12 likewise in
+/// θ1, θ2 (without the 1), A = A0 + c3 A1 + s3 A2 (14 × 9) and B (14 × 8). The coefficients are
+/// fitted exactly from samples of the two sides on a grid of angles (left once per chain, right per
+/// pose). The left null space of B removes X12: 6 equations in X45; the half-angle tangents of
+/// θ3, θ4, θ5 (measured from fixed offsets, away from π) and one more set multiplied by x4 give
+/// M(x3) m = 0, M = M0 + x3 M1 + x3² M2 (12 × 12, m the monomials x4^i x5^j, i ≤ 3, j ≤ 2), solved
+/// as a 24 × 24 generalized eigenproblem. θ4, θ5 come from ratios of the eigenvector, θ1, θ2 from
+/// B X12 = A X45, θ6 from the remaining rotation; each candidate is Newton-polished on fk and kept
+/// when fk matches T to 1e-10 (position relative to the reach, rotation in rad).
+class General6R {
+ public:
+  /// Throws std::invalid_argument unless the chain has 6 revolute joints and the elimination is
+  /// regular for it: three fixed probe poses must give back their angles (special geometry, e.g.
+  /// the intersecting and parallel axes of Pieper and UR arms, makes B or the pencil singular).
+  explicit General6R(const Chain& chain);
+
+  /// All real solutions for T (angles in (−π, π], limits not applied), at most 16, distinct to
+  /// 1e-7; writes min(k, capacity) rows of 6 to out and returns k.
+  int solve(const Mat4& T, double* out, int capacity) const;
+
+  const Chain& chain() const noexcept { return chain_; }
+
+ private:
+  Chain chain_;
+  Mat4 G_[7];
+  double offset_[3];                    // θ3, θ4, θ5 = half-angle variable + offset
+  Eigen::Matrix<double, 14, 27> left_;  // (1, c3', s3') ⊗ X45' coefficients of the 14 left quantities
+  double scale_;                        // reach (position unit of the tolerance)
+};
+
+}  // namespace screwkit::ik

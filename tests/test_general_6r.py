@@ -1,0 +1,206 @@
+"""General 6R inverse kinematics by Raghavan–Roth elimination (ik.general_6r).
+
+Checks: the Manocha–Canny arm has poses with 16 real solutions, all returned and verified; random
+general 6R arms give back the generating q with every solution verified; the number of real
+solutions equals that of a homotopy continuation (screwkit.poly) on the same reduced equations,
+built here independently; arms with a closed-form family go through it; bad input is refused."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from screwkit import Chain, ik, poly, robots
+
+POS_TOL = 1e-10   # x reach
+ROT_TOL = 1e-10
+
+
+def dh_chain(a, alpha, d):
+    return Chain.from_dh(a, alpha, d, [0.0] * 6, "RRRRRR", convention="standard")
+
+
+def random_arm(rng):
+    return rng.uniform(-1, 1, 6), rng.uniform(-np.pi, np.pi, 6), rng.uniform(-1, 1, 6)
+
+
+def verify(chain, sols, T, reach):
+    for q in sols:
+        F = chain.fk(q)
+        assert np.linalg.norm(F[:3, 3] - T[:3, 3]) <= POS_TOL * reach
+        R = F[:3, :3].T @ T[:3, :3]
+        assert np.linalg.norm([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / 2 <= ROT_TOL
+    if len(sols) > 1:  # distinct
+        for i, j in itertools.combinations(range(len(sols)), 2):
+            assert np.abs(np.angle(np.exp(1j * (sols[i] - sols[j])))).max() > 1e-7
+
+
+def found(sols, q, tol=1e-7):
+    return len(sols) > 0 and np.abs(np.angle(np.exp(1j * (sols - q)))).max(axis=1).min() <= tol
+
+
+def test_manocha_canny_arm_has_16_solutions():
+    a, d = [0.3, 1, 0, 1.5, 0, 0], [0, 0, 0.2, 0, 0, 0]
+    alpha = [np.pi / 2, 1, np.pi / 2, 1, np.pi / 2, 1]
+    chain = dh_chain(a, alpha, d)
+    assert ik.classify(chain).family == "none"
+    rng = np.random.default_rng(16)
+    counts = []
+    for _ in range(200):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        T = chain.fk(q)
+        sols = ik.general_6r(chain, T)
+        verify(chain, sols, T, 3.0)
+        assert found(sols, q)
+        counts.append(len(sols))
+        if len(sols) == 16:
+            break
+    assert counts[-1] == 16, f"no pose with 16 real solutions in {len(counts)} tries: {counts}"
+    assert all(c % 2 == 0 for c in counts)  # real roots of a real degree-16 polynomial: even
+
+
+def test_random_general_arms():
+    rng = np.random.default_rng(6)
+    for _ in range(200):
+        a, alpha, d = random_arm(rng)
+        chain = dh_chain(a, alpha, d)
+        reach = np.abs(a).sum() + np.abs(d).sum()
+        for _ in range(10):
+            q = rng.uniform(-np.pi, np.pi, 6)
+            T = chain.fk(q)
+            sols = ik.general_6r(chain, T)
+            assert sols.shape[1] == 6 and len(sols) <= 16 and len(sols) % 2 == 0
+            verify(chain, sols, T, reach)
+            assert found(sols, q), (a, alpha, d, q)
+
+
+# ---- the same reduced equations, built here independently, solved by homotopy ---------------
+
+def _dh(a, alpha, d, i, c, s):
+    ca, sa = np.cos(alpha[i]), np.sin(alpha[i])
+    return np.array([[c, -s * ca, s * sa, a[i] * c], [s, c * ca, -c * sa, a[i] * s], [0, sa, ca, d[i]], [0, 0, 0, 1]])
+
+
+def _inv(M):
+    out = np.eye(4)
+    out[:3, :3] = M[:3, :3].T
+    out[:3, 3] = -M[:3, :3].T @ M[:3, 3]
+    return out
+
+
+def _quantities(M):
+    l, p = M[:3, 2], M[:3, 3]
+    return np.concatenate([l, p, [p @ p, p @ l], np.cross(p, l), (p @ p) * l - 2 * (p @ l) * p])
+
+
+def _prod(ca, sa, cb, sb):
+    return np.array([sa * sb, sa * cb, ca * sb, ca * cb, sa, ca, sb, cb, 1.0])
+
+
+def reduced_system(a, alpha, d, T, rng):
+    """Sigma(theta3) X45 = 0 (6 equations) in half-angle tangents x3, x4, x5 as polynomials, fitted
+    from random samples (least squares, DH form A3 A4 A5 = A2^-1 A1^-1 T A6^-1)."""
+    S = rng.uniform(-np.pi, np.pi, (80, 3))
+    BL = np.array([np.concatenate([_prod(np.cos(t4), np.sin(t4), np.cos(t5), np.sin(t5)) * f
+                                   for f in (1, np.cos(t3), np.sin(t3))]) for t3, t4, t5 in S])
+    YL = np.array([_quantities(_dh(a, alpha, d, 2, np.cos(t3), np.sin(t3)) @ _dh(a, alpha, d, 3, np.cos(t4), np.sin(t4))
+                               @ _dh(a, alpha, d, 4, np.cos(t5), np.sin(t5))) for t3, t4, t5 in S])
+    L = np.linalg.lstsq(BL, YL, rcond=None)[0].T
+    S2 = rng.uniform(-np.pi, np.pi, (40, 2))
+    BR = np.array([_prod(np.cos(t1), np.sin(t1), np.cos(t2), np.sin(t2)) for t1, t2 in S2])
+    T6 = T @ _inv(_dh(a, alpha, d, 5, 1.0, 0.0))
+    YR = np.array([_quantities(_inv(_dh(a, alpha, d, 1, np.cos(t2), np.sin(t2))) @ _inv(_dh(a, alpha, d, 0, np.cos(t1), np.sin(t1))) @ T6)
+                   for t1, t2 in S2])
+    R = np.linalg.lstsq(BR, YR, rcond=None)[0].T
+    A0, A1, A2 = L[:, :9].copy(), L[:, 9:18], L[:, 18:]
+    A0[:, 8] -= R[:, 8]
+    N = np.linalg.svd(R[:, :8])[0][:, 8:].T
+    S0, S1, S2m = N @ A0, N @ A1, N @ A2
+    # (1 + x3^2)(1 + x4^2)(1 + x5^2) Sigma X45: c = (1 - x^2), s = 2x, 1 = (1 + x^2) per factor
+    s_, c_, o_ = [0, 2, 0], [1, 0, -1], [1, 0, 1]
+    pairs = [(s_, s_), (s_, c_), (c_, s_), (c_, c_), (s_, o_), (c_, o_), (o_, s_), (o_, c_), (o_, o_)]
+    eqs = []
+    for r in range(6):
+        terms = {}
+        for col, (u, v) in enumerate(pairs):
+            for f3, Sk in ((o_, S0), (c_, S1), (s_, S2m)):
+                coef = Sk[r, col]
+                for i3, w3 in enumerate(f3):
+                    for i4, w4 in enumerate(u):
+                        for i5, w5 in enumerate(v):
+                            if w3 * w4 * w5:
+                                terms[(i3, i4, i5)] = terms.get((i3, i4, i5), 0.0) + coef * w3 * w4 * w5
+        eqs.append(terms)
+    return eqs
+
+
+def _as_system(eqs):
+    return [(np.array(list(t.values())), np.array(list(t.keys()))) for t in eqs]
+
+
+def _eval(terms, x):
+    return sum(c * np.prod(np.power(x, e)) for e, c in terms.items())
+
+
+def test_solution_count_equals_homotopy_on_the_same_equations():
+    """Three random combinations of the 6 reduced equations (total degree 6^3 = 216 paths), the
+    homotopy's finite solutions kept when all 6 hold; its real ones are the 6R's (theta3, theta4,
+    theta5), counted against general_6r's distinct (theta3, theta4, theta5). (Some paths of this
+    system end on singular sets where the tracker's endgame gives up; they are not counted.)"""
+    rng = np.random.default_rng(7)
+    checked = 0
+    for _ in range(6):
+        a, alpha, d = random_arm(rng)
+        chain = dh_chain(a, alpha, d)
+        for _ in range(2):
+            q = rng.uniform(-np.pi, np.pi, 6)
+            T = chain.fk(q)
+            sols = ik.general_6r(chain, T)
+            eqs = reduced_system(a, alpha, d, T, rng)
+            W = rng.normal(size=(3, 6))
+            combo = []
+            for w in W:
+                t = {}
+                for wk, e in zip(w, eqs):
+                    for key, c in e.items():
+                        t[key] = t.get(key, 0.0) + wk * c
+                combo.append(t)
+            h = poly.solve_homotopy(_as_system(combo), seed=3)
+            assert np.sum(h.ends == 0) >= len(sols)
+            size = max(max(abs(c) for c in e.values()) for e in eqs)
+            real = []
+            for x, is_real in zip(h.solutions, h.real):
+                if not is_real:
+                    continue
+                xr = x.real
+                scale = size * np.prod(1 + xr ** 2)
+                if max(abs(_eval(e, xr)) for e in eqs) <= 1e-7 * scale:
+                    real.append(2 * np.arctan(xr))
+            want = {tuple(np.round(np.angle(np.exp(1j * s[2:5])), 6)) for s in sols}
+            got = {tuple(np.round(np.angle(np.exp(1j * np.array(r))), 6)) for r in real}
+            assert len(got) == len(want), (len(got), len(want))
+            checked += 1
+    assert checked == 12
+
+
+def test_closed_form_arms_go_through_the_closed_form_solver():
+    rng = np.random.default_rng(8)
+    for name in ("puma560", "kuka_kr16", "ur5"):
+        chain = robots.get(name)
+        with pytest.raises(ValueError, match="degenerate"):
+            ik.General6R(chain)
+        for _ in range(5):
+            T = chain.fk(rng.uniform(-np.pi, np.pi, 6))
+            np.testing.assert_array_equal(ik.general_6r(chain, T), ik.solve(chain, T, limits=False))
+
+
+def test_bad_input():
+    chain = robots.get("general_6r")
+    with pytest.raises(ValueError):
+        ik.general_6r(chain, np.eye(3))
+    T = chain.fk(np.zeros(6))
+    T[0, 0] = np.nan
+    with pytest.raises(ValueError):
+        ik.general_6r(chain, T)
+    with pytest.raises(ValueError, match="revolute"):
+        ik.General6R(robots.get("stanford_arm"))
