@@ -1167,16 +1167,30 @@ def test_bad_input():
     assert S.shape == (0, 6) and idx.shape == (0,)
 
 
-def test_general_6r_has_no_closed_form():
+def test_general_6r_has_no_closed_form_and_goes_to_the_elimination():
+    """No closed-form family: ik.solve / solve_batch / Solver use the general 6R elimination (the
+    same solutions as ik.general_6r, with joint limits applied); a chain with neither is refused
+    with a message naming the family and why the general solver does not apply."""
     chain = robots.get("general_6r")
     assert ik.classify(chain).family == "none"
-    T = chain.fk(np.zeros(6))
-    for fn in (lambda: ik.Solver(chain), lambda: ik.solve(chain, T), lambda: ik.solve_batch(chain, T[None])):
-        with pytest.raises(ValueError) as info:
-            fn()
-        msg = str(info.value)
-        assert "none" in msg.lower(), f"the message should name the family: {msg}"
-        assert "general 6r" in msg.lower(), f"the message should point to the general 6R solver: {msg}"
+    rng = np.random.default_rng(31)
+    Q = random_q(chain, rng, 20)
+    T = chain.fk_batch(Q)
+    S, idx = ik.solve_batch(chain, T, limits=False)
+    for i in range(len(T)):
+        g = ik.general_6r(chain, T[i])
+        ok, _ = same_sets(g[None], np.ones((1, len(g)), bool), S[idx == i][None], np.ones((1, np.sum(idx == i)), bool),
+                          np.ones(6, bool), 1e-12)
+        assert ok[0] and len(g) >= 1
+        sols = ik.solve(chain, T[i])  # limits on
+        assert np.all(sols >= chain.lower - 1e-12) and np.all(sols <= chain.upper + 1e-12)
+    bad = Chain.from_dh([0.3, 0.2, 0.1, 0.1, 0.2, 0.1], [0.4, 0.9, 1.3, 0.7, 1.1, 0.5], [0.1, 0.2, 0.3, 0.1, 0.2, 0.3],
+                        [0.0] * 6, "RRPRRR")
+    assert ik.classify(bad).family == "none"
+    with pytest.raises(ValueError) as info:
+        ik.Solver(bad)
+    msg = str(info.value).lower()
+    assert "none" in msg and "general 6r" in msg and "revolute" in msg, msg
 
 
 # ---------------------------------------------------------------------------------------------

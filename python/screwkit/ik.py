@@ -54,7 +54,8 @@ def solve(chain: Chain, T, q_ref=None, limits: bool = True, return_flags: bool =
 
     Returns an array (k, 6), sorted by distance to ``q_ref`` when it is given; with
     ``return_flags`` also (k,) uint8 flags (1: wrist singular, 2: wrist centre on axis 1).
-    Raises ValueError for bad input or when the chain has no closed-form family."""
+    A 6R chain with no closed-form family is solved by the general 6R elimination (see
+    ``general_6r``). Raises ValueError for bad input, or when the chain has neither."""
     sols, flags = _solver(chain).solve(T, q_ref, limits)
     return (sols, flags) if return_flags else sols
 

@@ -492,8 +492,19 @@ Classification classify(const Chain& chain, double tol) {
 
 ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), class_(classify(chain, tol)) {
   if (class_.family == Family::None) {
+    std::string why = "it is not a 6R chain";
+    if (chain.dof() == 6) {
+      try {
+        general_ = std::make_shared<const General6R>(chain);
+        max_branches_ = 16;
+        for (Axis& a : ax_) a.type = JointType::Revolute;
+        return;
+      } catch (const std::invalid_argument& e) {
+        why = e.what();
+      }
+    }
     throw std::invalid_argument("no closed-form inverse kinematics for this chain (" + class_.name + "): " +
-                                class_.detail);
+                                class_.detail + "; and no general 6R solution: " + why);
   }
   if (class_.reversed) {  // solve T⁻¹ for the reversed chain
     reversed_ = std::make_shared<const ClosedFormIK>(reversed_chain(chain), tol);
@@ -605,7 +616,7 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
 
 int ClosedFormIK::max_solutions(bool limits) const noexcept {
   if (reversed_) return reversed_->max_solutions(limits);
-  long long n = kMaxBranches;
+  long long n = max_branches_;
   if (limits)
     for (int i = 0; i < 6; ++i) n *= copies(i);
   return static_cast<int>(std::min<long long>(n, 1 << 30));
@@ -1052,8 +1063,18 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     return k;
   }
   Raw raw[2 * kMaxBranches];  // the three-parallel quartic may add near-duplicates near its singularity
-  const int nraw = (class_.family == Family::SphericalWrist) ? solve_spherical(T, opt.q_ref, raw)
-                                                             : solve_parallel(T, opt.q_ref, raw);
+  int nraw = 0;
+  if (general_) {  // verified already (Newton-polished on fk to 1e-10)
+    double q[6 * kMaxBranches];
+    nraw = std::min(general_->solve(T, q, kMaxBranches), kMaxBranches);
+    for (int i = 0; i < nraw; ++i) {
+      std::copy(q + 6 * i, q + 6 * i + 6, raw[i].q);
+      raw[i].flags = 0, raw[i].residual = 0.0;
+    }
+  } else {
+    nraw = (class_.family == Family::SphericalWrist) ? solve_spherical(T, opt.q_ref, raw)
+                                                     : solve_parallel(T, opt.q_ref, raw);
+  }
   const int n = 6;
   int count = 0;
   double kept[kMaxBranches][6];
@@ -1090,7 +1111,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
         dup = dj <= tol;
       }
     }
-    if (dup || nkept == kMaxBranches) continue;
+    if (dup || nkept == max_branches_) continue;
     kept_loose[nkept] = loose;
     std::copy(q, q + n, kept[nkept++]);
     if (!opt.limits) {

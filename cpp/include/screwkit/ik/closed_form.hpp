@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "screwkit/ik/general_6r.hpp"
 #include "screwkit/kinematics/chain.hpp"
 
 namespace screwkit::ik {
@@ -50,13 +51,14 @@ struct SolveOptions {
 /// An immutable closed-form solver for one chain; solve() is thread-safe and allocation-free.
 class ClosedFormIK {
  public:
-  /// Most solutions before joint-limit copies.
-  static constexpr int kMaxBranches = 8;
+  /// Most solutions before joint-limit copies: 8 for the closed-form families, 16 for a general 6R.
+  static constexpr int kMaxBranches = 16;
   /// Most 2π copies of one joint: a revolute range of this many turns or more (or a half-infinite
   /// one) gives one copy, in the turn next to a finite bound (none: the angle in (−π, π]).
   static constexpr int kMaxCopies = 16;
 
-  /// Throws std::invalid_argument naming the family when the chain has no closed-form family.
+  /// A 6R chain with no closed-form family is solved by the general 6R elimination (General6R);
+  /// throws std::invalid_argument naming the family when there is neither.
   explicit ClosedFormIK(const Chain& chain, double tol = 1e-9);
 
   const Chain& chain() const noexcept { return chain_; }
@@ -102,6 +104,8 @@ class ClosedFormIK {
   Chain chain_;
   Classification class_;
   std::shared_ptr<const ClosedFormIK> reversed_;  // set when the family is the reversed chain's
+  std::shared_ptr<const General6R> general_;      // set when there is no family (a general 6R)
+  int max_branches_ = 8;
   double scale_ = 1.0;  // lengths are divided by it internally
   double defect_ = 0.0;  // how far the geometry is from the family's (within the tolerance): then every branch is refined
   Axis ax_[6];
