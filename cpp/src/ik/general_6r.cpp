@@ -1,6 +1,7 @@
 #include "screwkit/ik/general_6r.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
@@ -165,22 +166,56 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
   static const Eigen::Matrix<double, 9, 9> K = half_angle_map();
   const Eigen::Matrix<double, 6, 9> S0 = N * A0, S1 = N * A1, S2 = N * A2;
   const Eigen::Matrix<double, 6, 9> C[3] = {(S0 + S1) * K, 2.0 * S2 * K, (S0 - S1) * K};
-  std::vector<Eigen::MatrixXd> M(3, Eigen::MatrixXd::Zero(12, 12));
+  using Mat12 = Eigen::Matrix<double, 12, 12>;
+  Mat12 M[3];
   for (int k = 0; k < 3; ++k) {
+    M[k].setZero();
     M[k].block<6, 9>(0, 0) = C[k];
     M[k].block<6, 9>(6, 3) = C[k];  // the same equations times x4
   }
-  const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen(M);
+  // Real x3 with M(x3) m = 0, and m. With M2 well conditioned: the eigenvalues alone of the 24 × 24
+  // companion matrix of M2⁻¹ M(x) (fixed size, no allocation), then m as the null vector of M(x3)
+  // from its full-pivoting LU; otherwise (x3 near infinity, a singular M2) the QZ pencil.
+  int nroots = 0;
+  double roots[24];
+  Eigen::Matrix<double, 12, 24> nulls;
+  const Eigen::PartialPivLU<Mat12> lu2(M[2]);
+  if (lu2.rcond() > 1e-9) {
+    Eigen::Matrix<double, 24, 24> Cm = Eigen::Matrix<double, 24, 24>::Zero();
+    Cm.topRightCorner<12, 12>().setIdentity();
+    Cm.bottomLeftCorner<12, 12>() = -lu2.solve(M[0]);
+    Cm.bottomRightCorner<12, 12>() = -lu2.solve(M[1]);
+    const Eigen::EigenSolver<Eigen::Matrix<double, 24, 24>> es(Cm, false);
+    if (es.info() != Eigen::Success) throw std::runtime_error("General6R: the eigenvalue iteration did not converge");
+    for (int k = 0; k < 24; ++k) {
+      const std::complex<double> x = es.eigenvalues()[k];
+      if (std::abs(x.imag()) > 1e-6 * (1.0 + std::abs(x))) continue;
+      const Eigen::FullPivLU<Mat12> lu(M[0] + x.real() * M[1] + x.real() * x.real() * M[2]);
+      const Mat12 U = lu.matrixLU().triangularView<Eigen::Upper>();
+      Eigen::Matrix<double, 12, 1> z;  // U z = 0 with z11 = 1 (U11 ≈ 0: the pivots are decreasing)
+      z[11] = 1.0;
+      for (int i = 10; i >= 0; --i) z[i] = -U.row(i).segment(i + 1, 11 - i).dot(z.segment(i + 1, 11 - i)) / U(i, i);
+      roots[nroots] = x.real();
+      nulls.col(nroots++) = lu.permutationQ() * z;
+    }
+  } else {
+    const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen({M[0], M[1], M[2]});
+    for (int k = 0; k < eig.values.size() && nroots < 24; ++k) {
+      const std::complex<double> x = eig.values[k];
+      if (std::abs(x.imag()) > 1e-6 * (1.0 + std::abs(x))) continue;
+      Eigen::VectorXcd v = eig.vectors.col(k);
+      int big = 0;
+      v.cwiseAbs().maxCoeff(&big);
+      roots[nroots] = x.real();
+      nulls.col(nroots++) = (v / v[big]).real();
+    }
+  }
 
   double found[16][6];
   int count = 0;
-  for (int k = 0; k < eig.values.size(); ++k) {
-    const std::complex<double> x3 = eig.values[k];
-    if (std::abs(x3.imag()) > 1e-6 * (1.0 + std::abs(x3))) continue;
-    Eigen::VectorXcd v = eig.vectors.col(k);
-    int big = 0;
-    v.cwiseAbs().maxCoeff(&big);
-    const Eigen::VectorXd m = (v / v[big]).real();  // m_{3i+j} ∝ x4^i x5^j
+  for (int k = 0; k < nroots; ++k) {
+    const double x3 = roots[k];
+    const Eigen::Matrix<double, 12, 1> m = nulls.col(k);  // m_{3i+j} ∝ x4^i x5^j
     int d4 = 0, d5 = 0;  // the best-conditioned ratios
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
@@ -190,7 +225,7 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
         if (std::abs(m[3 * i + j]) > std::abs(m[d5])) d5 = 3 * i + j;
     const double x4 = m[d4 + 3] / m[d4], x5 = m[d5 + 1] / m[d5];
     double q[6];
-    q[2] = 2.0 * std::atan(x3.real()) + offset_[0];
+    q[2] = 2.0 * std::atan(x3) + offset_[0];
     q[3] = 2.0 * std::atan(x4) + offset_[1];
     q[4] = 2.0 * std::atan(x5) + offset_[2];
     const double u3 = q[2] - offset_[0], u4 = q[3] - offset_[1], u5 = q[4] - offset_[2];
@@ -214,7 +249,7 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
       if (err <= 1e-15 || err > 1e-2) break;
       Twist V;
       V << dw, dp - dw.cross(Vec3(F.topRightCorner<3, 1>()));
-      qv += Eigen::Matrix<double, 6, 6>(J).fullPivLu().solve(V);
+      qv += Eigen::Matrix<double, 6, 6>(J).partialPivLu().solve(V);
     }
     if (!(err <= 1e-10)) continue;
     for (double& a : q) a = std::remainder(a, kTwoPi);

@@ -17,8 +17,9 @@ namespace screwkit::ik {
 /// fitted exactly from samples of the two sides on a grid of angles (left once per chain, right per
 /// pose). The left null space of B removes X12: 6 equations in X45; the half-angle tangents of
 /// θ3, θ4, θ5 (measured from fixed offsets, away from π) and one more set multiplied by x4 give
-/// M(x3) m = 0, M = M0 + x3 M1 + x3² M2 (12 × 12, m the monomials x4^i x5^j, i ≤ 3, j ≤ 2), solved
-/// as a 24 × 24 generalized eigenproblem. θ4, θ5 come from ratios of the eigenvector, θ1, θ2 from
+/// M(x3) m = 0, M = M0 + x3 M1 + x3² M2 (12 × 12, m the monomials x4^i x5^j, i ≤ 3, j ≤ 2): the
+/// eigenvalues of the 24 × 24 companion matrix of M2⁻¹ M, m as the null vector of M(x3) (full
+/// pivoting LU); with M2 ill-conditioned, the 24 × 24 generalized (QZ) eigenproblem instead. θ4, θ5 come from ratios of the eigenvector, θ1, θ2 from
 /// B X12 = A X45, θ6 from the remaining rotation; each candidate is Newton-polished on fk and kept
 /// when fk matches T to 1e-10 (position relative to the reach, rotation in rad).
 class General6R {
