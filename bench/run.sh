@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds and runs the benchmarks (screwkit vs Pinocchio: kinematics; screwkit vs EAIK and IK-Geo:
-# closed-form IK) and writes bench/results.md.
+# closed-form IK; screwkit vs IK-Geo: general 6R IK) and writes bench/results.md.
 #
 #   bench/run.sh                      # uses $PYTHON, else the python on PATH (an active venv)
 #   BUILD_DIR=/tmp/bench-build PYTHON=/path/to/python bench/run.sh
@@ -107,6 +107,11 @@ CXX_ID="$("$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$BUILD_DIR/CMakeCache.tx
     echo
     (cd /tmp && "$PYTHON" "$HERE/bench_ik.py" --rounds "$PY_ROUNDS" --check "$IK_CHECK" --pin "$PIN_ONE" \
       --cxx-json "$BUILD_DIR/bench_ik.json" --markdown) || echo "- **bench_ik.py exited with status $?**"
+    echo
+    echo "## General 6R IK — Python: screwkit general_6r vs IK-Geo gen_six_dof (\`bench_general_6r.py\`)"
+    echo
+    (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_general_6r.py" --markdown) \
+      || echo "- **bench_general_6r.py exited with status $?**"
     echo
   fi
 } >"$OUT.tmp"
