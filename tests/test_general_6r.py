@@ -204,3 +204,39 @@ def test_bad_input():
         ik.general_6r(chain, T)
     with pytest.raises(ValueError, match="revolute"):
         ik.General6R(robots.get("stanford_arm"))
+
+
+def test_two_solutions_sharing_theta3():
+    """Poses where two solutions have the same theta3 (found in review): a double eigenvalue with a
+    two-dimensional null space of M(x3); rotating the pose about axis 1 keeps the coincidence."""
+    a = [0.5792645142429602, -0.6178380007041495, 0.6463476022993146, 0.11633946464444223, -0.7929618612278719,
+         0.9361135348363052]
+    alpha = [-0.553852944350814, -0.15452751107285856, 1.7873292379997725, 2.9194022076263426, -1.5988285930697768,
+             -2.2860396580180105]
+    d = [0.48946179060164297, 0.35407501578661527, -0.10695891360259324, 0.2952137985792269, 0.8882999612790035,
+         0.6838219567799395]
+    qa = np.array([0.6109636222114498, 2.5768801998681132, 2.6297944225778416, 2.052596644685962, -2.629808683194364,
+                   0.19115444378108895])
+    chain = dh_chain(a, alpha, d)
+    reach = np.abs(a).sum() + np.abs(d).sum()
+    for e in np.linspace(-np.pi, np.pi, 60):
+        q = qa.copy()
+        q[0] += e
+        T = chain.fk(q)
+        sols = ik.general_6r(chain, T)
+        assert len(sols) == 2 and abs(sols[0, 2] - sols[1, 2]) < 1e-6
+        verify(chain, sols, T, reach)
+        assert found(sols, q)
+
+
+def test_unreachable_and_overflowing_poses_in_a_batch():
+    """A translation so large that p.p overflows is unreachable: no rows, in solve and in a threaded
+    batch (an exception in a worker thread used to terminate the process)."""
+    a, d = [0.3, 1, 0, 1.5, 0, 0], [0, 0, 0.2, 0, 0, 0]
+    chain = dh_chain(a, [np.pi / 2, 1, np.pi / 2, 1, np.pi / 2, 1], d)
+    far = chain.fk(np.zeros(6))
+    far[0, 3] = 1e160
+    assert ik.solve(chain, far).shape == (0, 6)
+    near = chain.fk(np.full(6, 0.4))
+    S, idx = ik.solve_batch(chain, np.stack([far, near, far]), num_threads=3, limits=False)
+    assert set(idx.tolist()) == {1} and found(S, np.full(6, 0.4))

@@ -193,3 +193,15 @@ def test_homotopy_solutions_at_infinity_and_bad_input():
         poly.sylvester_resultant(np.zeros((2, 2)), np.ones((2, 2)))
     with pytest.raises(ValueError):
         poly.matrix_polynomial_eigen([np.eye(2), np.ones((3, 3))])
+    for p, q in ((np.zeros((0, 3)), [[1.0, 1.0]]), (np.zeros((2, 0)), [[1.0, 1.0]])):
+        with pytest.raises(ValueError, match="empty"):  # used to crash
+            poly.sylvester_resultant(p, q)
+    with pytest.raises(ValueError, match="empty"):
+        poly.matrix_polynomial_eigen([np.zeros((0, 0))] * 2)
+
+
+def test_matrix_polynomial_eigen_repeated_eigenvalues():
+    """(x - 1) I: a double eigenvalue (Eigen's eigenvectors are 0/0 there): finite unit null vectors."""
+    x, V, inf = poly.matrix_polynomial_eigen([-np.eye(2), np.eye(2)])
+    np.testing.assert_allclose(x, [1.0, 1.0])
+    assert np.isfinite(V).all() and np.allclose(np.linalg.norm(V, axis=0), 1.0)

@@ -65,7 +65,8 @@ void bind_poly(py::module_& m) {
       "(values, vectors, n_infinite) of (M[0] + x M[1] + ... + x^d M[d]) v = 0.");
   m.def(
       "solve_homotopy",
-      [](const std::vector<std::pair<py::handle, py::handle>>& system, std::uint64_t seed, double tol) {
+      [](const std::vector<std::pair<py::handle, py::handle>>& system, std::uint64_t seed, double tol,
+         double infinity_tol) {
         std::vector<poly::Polynomial> F;
         const py::ssize_t n = static_cast<py::ssize_t>(system.size());
         for (py::ssize_t i = 0; i < n; ++i) {
@@ -86,6 +87,7 @@ void bind_poly(py::module_& m) {
         poly::HomotopyOptions opt;
         opt.seed = seed;
         opt.tol = tol;
+        opt.infinity_tol = infinity_tol;
         poly::HomotopyResult r;
         {
           py::gil_scoped_release release;
@@ -95,7 +97,7 @@ void bind_poly(py::module_& m) {
         for (const poly::PathEnd e : r.ends) ends.push_back(static_cast<int>(e));
         return py::make_tuple(Eigen::MatrixXcd(r.solutions.transpose()), ends, r.residuals, r.steps);
       },
-      arg("system"), arg("seed") = 1, arg("tol") = 1e-10,
+      arg("system"), arg("seed") = 1, arg("tol") = 1e-10, arg("infinity_tol") = 1e-8,
       "Total-degree homotopy: (endpoints (paths, n), ends (0 finite, 1 infinity, 2 failed), residuals, steps).");
 }
 

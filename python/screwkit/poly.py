@@ -116,12 +116,15 @@ class HomotopySolutions(NamedTuple):
     steps: np.ndarray      # (paths,) predictor-corrector steps
 
 
-def solve_homotopy(system: Sequence, seed: int = 1, tol: float = 1e-10, merge_tol: float = 1e-8) -> HomotopySolutions:
+def solve_homotopy(system: Sequence, seed: int = 1, tol: float = 1e-10, merge_tol: float = 1e-8,
+                   infinity_tol: float = 1e-8) -> HomotopySolutions:
     """All isolated solutions of a square system [(coefficients, exponents), ...] (n equations in n
     variables) by a total-degree homotopy; finite endpoints closer than merge_tol (relative) are one
-    solution (a multiple root ends several paths)."""
+    solution (a multiple root ends several paths). An endpoint with |x0| / |X| <= infinity_tol in
+    the projective patch is at infinity: finite solutions larger than about 1 / infinity_tol (scale
+    the variables) are reported there. Paths ending on singular solution sets may fail (ends == 2)."""
     sysl = [(np.asarray(c, dtype=complex).ravel(), np.asarray(e, dtype=float)) for c, e in system]
-    X, ends, res, steps = _poly.solve_homotopy(sysl, seed, tol)
+    X, ends, res, steps = _poly.solve_homotopy(sysl, seed, tol, infinity_tol)
     ends = np.asarray(ends, dtype=np.int8)
     sols = []
     for x in X[ends == 0]:

@@ -12,6 +12,7 @@
 #include "screwkit/lie/se3.hpp"
 #include "screwkit/lie/so3.hpp"
 #include "screwkit/poly/elimination.hpp"
+#include "screwkit/poly/roots.hpp"
 
 namespace screwkit::ik {
 
@@ -156,6 +157,7 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     for (int b = 0; b < 4; ++b) Y.row(4 * a + b) = quantities(G3i * rz(kGridC[b], -kGridS[b]) * U).transpose();
   }
   const Eigen::Matrix<double, 14, 9> Q = (right_fit() * Y).transpose();
+  if (!Q.allFinite()) return 0;  // a pose so far away that p·p overflows: unreachable
   Eigen::Matrix<double, 14, 9> A0 = left_.leftCols<9>();
   A0.col(8) -= Q.col(8);
   const Eigen::Matrix<double, 14, 9> A1 = left_.middleCols<9>(9), A2 = left_.rightCols<9>();
@@ -192,11 +194,41 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
       if (std::abs(x.imag()) > 1e-6 * (1.0 + std::abs(x))) continue;
       const Eigen::FullPivLU<Mat12> lu(M[0] + x.real() * M[1] + x.real() * x.real() * M[2]);
       const Mat12 U = lu.matrixLU().triangularView<Eigen::Upper>();
-      Eigen::Matrix<double, 12, 1> z;  // U z = 0 with z11 = 1 (U11 ≈ 0: the pivots are decreasing)
-      z[11] = 1.0;
-      for (int i = 10; i >= 0; --i) z[i] = -U.row(i).segment(i + 1, 11 - i).dot(z.segment(i + 1, 11 - i)) / U(i, i);
-      roots[nroots] = x.real();
-      nulls.col(nroots++) = lu.permutationQ() * z;
+      // U z = 0 with the last free unknowns set (the pivots are decreasing: U11 ≈ 0, and U10 ≈ 0
+      // too when two solutions share θ3, a two-dimensional null space)
+      const bool two = std::abs(U(10, 10)) <= 1e-7 * std::abs(U(0, 0));
+      Eigen::Matrix<double, 12, 1> z[2];
+      for (int b = 0; b < (two ? 2 : 1); ++b) {
+        z[b].setZero();
+        z[b][11 - b] = 1.0;
+        for (int i = two ? 9 : 10; i >= 0; --i)
+          z[b][i] = -U.row(i).segment(i + 1, 11 - i).dot(z[b].segment(i + 1, 11 - i)) / U(i, i);
+        z[b] = lu.permutationQ() * z[b];
+      }
+      if (!two) {
+        roots[nroots] = x.real();
+        nulls.col(nroots++) = z[0];
+        continue;
+      }
+      // the null vectors of the two solutions are the combinations α z0 + β z1 with the monomial
+      // structure m_{3i+j} m_{3(i+1)+j+1} = m_{3i+j+1} m_{3(i+1)+j}: a quadratic in α : β (the
+      // best-scaled of these six relations)
+      double best[3] = {0, 0, 0}, size = -1.0;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 2; ++j) {
+          const int a = 3 * i + j, bb = 3 * (i + 1) + j + 1, c = 3 * i + j + 1, e = 3 * (i + 1) + j;
+          const double q2 = z[0][a] * z[0][bb] - z[0][c] * z[0][e];
+          const double q1 = z[0][a] * z[1][bb] + z[1][a] * z[0][bb] - z[0][c] * z[1][e] - z[1][c] * z[0][e];
+          const double q0 = z[1][a] * z[1][bb] - z[1][c] * z[1][e];
+          const double sz = std::abs(q2) + std::abs(q1) + std::abs(q0);
+          if (sz > size) size = sz, best[0] = q0, best[1] = q1, best[2] = q2;
+        }
+      double t[2];  // α/β (β = 1), or β/α = 0 when the quadratic's leading coefficient vanishes
+      const int nt = poly::real_roots(best, 2, t);
+      for (int r = 0; r < nt && nroots < 24; ++r) {
+        roots[nroots] = x.real();
+        nulls.col(nroots++) = (t[r] * z[0] + z[1]).normalized();
+      }
     }
   } else {
     const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen({M[0], M[1], M[2]});
@@ -216,18 +248,19 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
   for (int k = 0; k < nroots; ++k) {
     const double x3 = roots[k];
     const Eigen::Matrix<double, 12, 1> m = nulls.col(k);  // m_{3i+j} ∝ x4^i x5^j
-    int d4 = 0, d5 = 0;  // the best-conditioned ratios
+    // x4 = m_{3(i+1)+j} / m_{3i+j} and x5 = m_{3i+j+1} / m_{3i+j} from the pair of largest norm,
+    // as the half angle atan2(numerator, denominator): x = ∞ (θ' = π) is then no special case
+    int d4 = 0, d5 = 0;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        if (std::abs(m[3 * i + j]) > std::abs(m[d4])) d4 = 3 * i + j;
+        if (std::hypot(m[3 * i + j + 3], m[3 * i + j]) > std::hypot(m[d4 + 3], m[d4])) d4 = 3 * i + j;
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 2; ++j)
-        if (std::abs(m[3 * i + j]) > std::abs(m[d5])) d5 = 3 * i + j;
-    const double x4 = m[d4 + 3] / m[d4], x5 = m[d5 + 1] / m[d5];
+        if (std::hypot(m[3 * i + j + 1], m[3 * i + j]) > std::hypot(m[d5 + 1], m[d5])) d5 = 3 * i + j;
     double q[6];
     q[2] = 2.0 * std::atan(x3) + offset_[0];
-    q[3] = 2.0 * std::atan(x4) + offset_[1];
-    q[4] = 2.0 * std::atan(x5) + offset_[2];
+    q[3] = 2.0 * std::atan2(m[d4 + 3], m[d4]) + offset_[1];
+    q[4] = 2.0 * std::atan2(m[d5 + 1], m[d5]) + offset_[2];
     const double u3 = q[2] - offset_[0], u4 = q[3] - offset_[1], u5 = q[4] - offset_[2];
     const Vec9 x45 = products(std::cos(u4), std::sin(u4), std::cos(u5), std::sin(u5));
     const Vec14 rhs = (A0 + std::cos(u3) * A1 + std::sin(u3) * A2) * x45;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <cmath>
 #include <stdexcept>
 
@@ -51,6 +52,7 @@ Eigen::MatrixXcd sylvester_matrix(const Eigen::VectorXcd& a, const Eigen::Vector
 }
 
 Eigen::VectorXd sylvester_resultant(const Eigen::MatrixXd& p, const Eigen::MatrixXd& q) {
+  if (p.size() == 0 || q.size() == 0) throw std::invalid_argument("sylvester_resultant: empty coefficient arrays");
   if (!p.allFinite() || !q.allFinite()) throw std::invalid_argument("sylvester_resultant: coefficients must be finite");
   const int m = y_degree(p), n = y_degree(q);
   if (m < 0 || n < 0) throw std::invalid_argument("sylvester_resultant: a polynomial is zero");
@@ -75,6 +77,7 @@ MatrixPolynomialEigen matrix_polynomial_eigen(const std::vector<Eigen::MatrixXd>
   const int d = static_cast<int>(M.size()) - 1;
   if (d < 1) throw std::invalid_argument("matrix_polynomial_eigen: need at least M_0 and M_1");
   const int n = static_cast<int>(M[0].rows());
+  if (n == 0) throw std::invalid_argument("matrix_polynomial_eigen: the matrices are empty");
   for (const auto& Mk : M) {
     if (Mk.rows() != n || Mk.cols() != n) throw std::invalid_argument("matrix_polynomial_eigen: the matrices must be square, of one size");
     if (!Mk.allFinite()) throw std::invalid_argument("matrix_polynomial_eigen: entries must be finite");
@@ -105,6 +108,12 @@ MatrixPolynomialEigen matrix_polynomial_eigen(const std::vector<Eigen::MatrixXd>
     for (int b = 1; b < d; ++b)
       if (Z.col(k).segment(b * n, n).norm() > Z.col(k).segment(best * n, n).norm()) best = b;
     Eigen::VectorXcd v = Z.col(k).segment(best * n, n);
+    if (!v.allFinite() || v.norm() == 0.0) {  // Eigen's back-substitution gives 0/0 at repeated eigenvalues
+      Eigen::MatrixXcd Ml = Eigen::MatrixXcd::Zero(n, n);
+      for (int j = d; j >= 0; --j) Ml = Ml * out.values[c] + M[j].cast<std::complex<double>>();
+      const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(Ml, Eigen::ComputeFullV);
+      v = svd.matrixV().col(n - 1);
+    }
     out.vectors.col(c) = v / v.norm();
   }
   return out;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <exception>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -18,14 +19,25 @@ inline int thread_count(long m, int num_threads) noexcept {
 
 /// Calls fn(lo, hi, t) for the thread_count(m, num_threads) contiguous ranges [lo, hi) splitting
 /// [0, m), each on its own thread; t is the range's index, 0 being the calling thread.
+/// An exception thrown by fn on any thread is rethrown on the calling thread after all have joined
+/// (the first one, by range index).
 template <class Fn>
 void parallel_ranges(long m, int num_threads, Fn&& fn) {
   const int threads = thread_count(m, num_threads);
-  auto range = [&](int t) { fn(m * t / threads, m * (t + 1) / threads, t); };
+  std::vector<std::exception_ptr> errors(threads);
+  auto range = [&](int t) {
+    try {
+      fn(m * t / threads, m * (t + 1) / threads, t);
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(range, t);
   range(0);
   for (auto& th : pool) th.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 /// Calls fn(i, t) for i in [0, m) split into contiguous ranges over `num_threads` threads
