@@ -14,6 +14,7 @@
 #include "screwkit/poly/roots.hpp"
 
 #include "../lie/atan2.hpp"
+#include "newton.hpp"
 
 namespace screwkit::ik {
 
@@ -1016,37 +1017,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
 }
 
 bool ClosedFormIK::verify_and_refine(const Mat4& T, double* q, int fixed) const {
-  // Newton steps on the space twist error, J_s dq = [dw; dp − dw × p] (joint `fixed` held when it is
-  // a free angle); the best iterate is kept, and accepted when fk matches T to 1e-10.
-  Eigen::Map<Eigen::Matrix<double, 6, 1>> qv(q);
-  const Mat3 RT = T.topLeftCorner<3, 3>();
-  const Vec3 pT = T.topRightCorner<3, 1>();
-  Eigen::Matrix<double, 6, 1> best = qv;
-  double best_err = 1e300;
-  for (int it = 0; it < 6; ++it) {
-    Mat4 F;
-    const Jacobian J = chain_.jacobian_space(qv, F);
-    const Vec3 dp = pT - F.topRightCorner<3, 1>();
-    const Vec3 dw = lie::vee3(RT * F.topLeftCorner<3, 3>().transpose());  // ≈ rotation error (small)
-    const double err = std::max(dp.norm() / scale_, dw.norm());
-    if (err < best_err) best_err = err, best = qv;
-    if (err <= 1e-14 || err > 1e-3) break;
-    Twist V;
-    V << dw, dp - dw.cross(Vec3(F.topRightCorner<3, 1>()));
-    if (fixed < 0) {
-      const Eigen::Matrix<double, 6, 6> Js = J;
-      qv += Js.fullPivLu().solve(V);
-    } else {
-      Eigen::Matrix<double, 6, 5> Jr;
-      for (int j = 0, k = 0; j < 6; ++j)
-        if (j != fixed) Jr.col(k++) = J.col(j);
-      const Eigen::Matrix<double, 5, 1> d = Jr.colPivHouseholderQr().solve(V);
-      for (int j = 0, k = 0; j < 6; ++j)
-        if (j != fixed) qv[j] += d[k++];
-    }
-  }
-  qv = best;
-  return best_err <= 1e-10;
+  return detail::refine_on_fk(chain_, T, q, fixed, scale_, 6, 1e-3);
 }
 
 int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOptions& opt,

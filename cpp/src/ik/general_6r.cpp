@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "../lie/atan2.hpp"
+#include "newton.hpp"
 #include "screwkit/lie/se3.hpp"
 #include "screwkit/lie/so3.hpp"
 #include "screwkit/poly/elimination.hpp"
@@ -271,20 +272,7 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     Eigen::Map<Eigen::Matrix<double, 6, 1>> qv(q);
     const Mat4 R6 = G_[6] * inverse(chain_.fk(qv)) * T * inverse(G_[6]);  // Rz(θ6)
     q[5] = detail::atan2(R6(1, 0), R6(0, 0));
-    // Newton on the space twist error; kept when fk matches T to 1e-10
-    double err = 1e300;
-    for (int it = 0; it < 8; ++it) {
-      Mat4 F;
-      const Jacobian J = chain_.jacobian_space(qv, F);
-      const Vec3 dp = T.topRightCorner<3, 1>() - F.topRightCorner<3, 1>();
-      const Vec3 dw = lie::vee3(Mat3(T.topLeftCorner<3, 3>() * F.topLeftCorner<3, 3>().transpose()));
-      err = std::max(dp.norm() / scale_, dw.norm());
-      if (err <= 1e-15 || err > 1e-2) break;
-      Twist V;
-      V << dw, dp - dw.cross(Vec3(F.topRightCorner<3, 1>()));
-      qv += Eigen::Matrix<double, 6, 6>(J).partialPivLu().solve(V);
-    }
-    if (!(err <= 1e-10)) continue;
+    if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2)) continue;  // kept at 1e-10
     for (double& a : q) a = std::remainder(a, kTwoPi);
     bool dup = false;
     for (int s = 0; s < count && !dup; ++s) {
