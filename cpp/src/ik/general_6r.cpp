@@ -11,7 +11,6 @@
 #include "../lie/atan2.hpp"
 #include "newton.hpp"
 #include "screwkit/lie/se3.hpp"
-#include "screwkit/lie/so3.hpp"
 #include "screwkit/poly/elimination.hpp"
 #include "screwkit/poly/roots.hpp"
 
@@ -75,8 +74,6 @@ const Eigen::Matrix<double, 9, 16>& right_fit() {
   return F;
 }
 
-Mat4 inverse(const Mat4& T) { return lie::inverse_se3(T); }
-
 }  // namespace
 
 General6R::General6R(const Chain& chain) : chain_(chain) {
@@ -94,8 +91,8 @@ General6R::General6R(const Chain& chain) : chain_(chain) {
     F[i].block<3, 1>(0, 3) = r;
   }
   G_[0] = F[0];
-  for (int i = 1; i < 6; ++i) G_[i] = inverse(F[i - 1]) * F[i];
-  G_[6] = inverse(F[5]) * chain.home();
+  for (int i = 1; i < 6; ++i) G_[i] = lie::inverse_se3(F[i - 1]) * F[i];
+  G_[6] = lie::inverse_se3(F[5]) * chain.home();
   double reach = 0.0;
   for (int i = 1; i < 7; ++i) reach += G_[i].block<3, 1>(0, 3).norm();
   scale_ = std::max(reach, 1e-9);
@@ -150,8 +147,8 @@ General6R::General6R(const Chain& chain) : chain_(chain) {
 
 int General6R::solve(const Mat4& T, double* out, int capacity) const {
   // right side G3⁻¹ Rz(−θ2) G2⁻¹ Rz(−θ1) G1⁻¹ T G7⁻¹ on the 16-point (θ1, θ2) grid, fitted in X12, 1
-  const Mat4 Tp = inverse(G_[0]) * T * inverse(G_[6]);
-  const Mat4 G2i = inverse(G_[1]), G3i = inverse(G_[2]);
+  const Mat4 Tp = lie::inverse_se3(G_[0]) * T * lie::inverse_se3(G_[6]);
+  const Mat4 G2i = lie::inverse_se3(G_[1]), G3i = lie::inverse_se3(G_[2]);
   Eigen::Matrix<double, 16, 14> Y;
   for (int a = 0; a < 4; ++a) {
     const Mat4 U = G2i * rz(kGridC[a], -kGridS[a]) * Tp;
@@ -270,7 +267,7 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     q[1] = detail::atan2(x12[6], x12[7]);
     q[5] = 0.0;
     Eigen::Map<Eigen::Matrix<double, 6, 1>> qv(q);
-    const Mat4 R6 = G_[6] * inverse(chain_.fk(qv)) * T * inverse(G_[6]);  // Rz(θ6)
+    const Mat4 R6 = G_[6] * lie::inverse_se3(chain_.fk(qv)) * T * lie::inverse_se3(G_[6]);  // Rz(θ6)
     q[5] = detail::atan2(R6(1, 0), R6(0, 0));
     if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2)) continue;  // kept at 1e-10
     for (double& a : q) a = std::remainder(a, kTwoPi);
