@@ -128,14 +128,23 @@ void bind_ik(py::module_& m) {
         "The closed-form IK family of a chain (axes parallel / intersecting to 1e-9).");
 
   py::class_<ik::General6R>(m, "General6R", "General 6R inverse kinematics by Raghavan–Roth elimination.")
-      .def(py::init([](const Chain& c) {
+      .def(py::init([](const Chain& c, const std::string& method) {
+             ik::General6RMethod m;
+             if (method == "determinant") m = ik::General6RMethod::Determinant;
+             else if (method == "eigenvalues") m = ik::General6RMethod::Eigenvalues;
+             else throw py::value_error("General6R: method must be 'determinant' or 'eigenvalues', got '" + method + "'");
              try {
-               return ik::General6R(c);
+               return ik::General6R(c, m);
              } catch (const std::invalid_argument& e) {
                throw py::value_error(e.what());
              }
            }),
-           arg("chain"))
+           arg("chain"), arg("method") = "determinant",
+           "method: 'determinant' (det M(θ3) as a degree-8 trigonometric polynomial, roots on the circle) or "
+           "'eigenvalues' (the 24 × 24 companion / QZ eigenproblem of M(x3)).")
+      .def_property_readonly("method", [](const ik::General6R& g) {
+        return g.method() == ik::General6RMethod::Determinant ? "determinant" : "eigenvalues";
+      })
       .def(
           "solve",
           [](const ik::General6R& g, py::handle T) {

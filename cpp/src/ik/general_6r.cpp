@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -76,7 +77,7 @@ const Eigen::Matrix<double, 9, 16>& right_fit() {
 
 }  // namespace
 
-General6R::General6R(const Chain& chain) : chain_(chain) {
+General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain), method_(method) {
   if (chain.dof() != 6) throw std::invalid_argument("General6R: the chain must have 6 joints");
   for (const JointType t : chain.joint_types())
     if (t != JointType::Revolute) throw std::invalid_argument("General6R: every joint must be revolute (6R)");
@@ -145,6 +146,204 @@ General6R::General6R(const Chain& chain) : chain_(chain) {
   }
 }
 
+namespace {
+
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+using Coeffs = Eigen::Matrix<double, 6, 9, Eigen::RowMajor>;
+
+/// The 12 × 12 matrix of the 6 equations C m9 = 0 and the same times x4, in m_{3i+j} = x4^i x5^j.
+Mat12 lift(const Coeffs& C) {
+  Mat12 M = Mat12::Zero();
+  M.block<6, 9>(0, 0) = C;
+  M.block<6, 9>(6, 3) = C;
+  return M;
+}
+
+/// M(θ) = lift(C) reduced: with m = (u0, w, u3) (u0 = m0…2, w = m3…8, u3 = m9…11), the first six
+/// equations Ca u0 + [Cb Cc] w = 0 and the second six [Ca Cb] w + Cc u3 = 0 (C = [Ca Cb Cc], 6 × 3
+/// blocks). Partial-pivoting elimination of u0 from the first and of u3 from the second (the LU of
+/// M with columns ordered u0, u3, w, skipping its zero blocks) leaves 3 + 3 equations S w = 0, and
+/// det M = ± det U0 · det U3 · det S with one sign for all θ. Row-major arrays, full-width row
+/// operations (the eliminated columns are never read again).
+struct Reduced {
+  double g0[6][9], g3[6][9];  // [Ca | Cb Cc] and [Cc | Ca Cb]: pivot rows become [U | T]
+  double S[6][6];             // the reduced equations: U above the diagonal, L's multipliers below
+  int r0[6], r3[6], rS[6];    // pivot order of the rows (no rows are moved)
+  double det;
+
+  /// Eliminates the first three columns; returns the pivots' product times the order's sign.
+  static double eliminate3(double (&g)[6][9], int (&r)[6]) {
+    double d = 1.0;
+    for (int i = 0; i < 6; ++i) r[i] = i;
+#pragma GCC unroll 3
+    for (int k = 0; k < 3; ++k) {
+      int piv = k;
+      for (int i = k + 1; i < 6; ++i)
+        if (std::abs(g[r[i]][k]) > std::abs(g[r[piv]][k])) piv = i;
+      if (piv != k) std::swap(r[k], r[piv]), d = -d;
+      const double* pk = g[r[k]];
+      d *= pk[k];
+      if (pk[k] == 0.0) continue;
+      const double inv = 1.0 / pk[k];
+      for (int i = k + 1; i < 6; ++i) {
+        double* gi = g[r[i]];
+        const double f = gi[k] * inv;
+        for (int j = 0; j < 9; ++j) gi[j] -= f * pk[j];
+      }
+    }
+    return d;
+  }
+
+  /// C = C0 + c C1 + s C2 (row-major 6 × 9 coefficient blocks).
+  Reduced(const Coeffs* C, double c, double s) {
+    const double *c0 = C[0].data(), *c1 = C[1].data(), *c2 = C[2].data();
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 9; ++j) {
+        g0[i][j] = c0[9 * i + j] + c * c1[9 * i + j] + s * c2[9 * i + j];
+        const int jj = j < 3 ? j + 6 : j - 3;
+        g3[i][j] = c0[9 * i + jj] + c * c1[9 * i + jj] + s * c2[9 * i + jj];
+      }
+    double d = eliminate3(g0, r0) * eliminate3(g3, r3);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 6; ++j) S[i][j] = g0[r0[i + 3]][j + 3], S[i + 3][j] = g3[r3[i + 3]][j + 3];
+    for (int i = 0; i < 6; ++i) rS[i] = i;
+#pragma GCC unroll 6
+    for (int k = 0; k < 6; ++k) {
+      int piv = k;
+      for (int i = k + 1; i < 6; ++i)
+        if (std::abs(S[rS[i]][k]) > std::abs(S[rS[piv]][k])) piv = i;
+      if (piv != k) std::swap(rS[k], rS[piv]), d = -d;
+      const double* pk = S[rS[k]];
+      d *= pk[k];
+      const double inv = pk[k] != 0.0 ? 1.0 / pk[k] : 0.0;
+      for (int i = k + 1; i < 6; ++i) {
+        double* si = S[rS[i]];
+        const double f = si[k] * inv;
+        for (int j = k + 1; j < 6; ++j) si[j] -= f * pk[j];
+        si[k] = f;
+      }
+    }
+    det = d;
+  }
+
+  /// m from S⁻¹ b (inverse iteration: the null vector when M is singular; a zero pivot taken as
+  /// 1e-30), then u0 = −U0⁻¹ T0 w and u3 likewise.
+  Vec12 null_vector(const double* b) const {
+    double w[6];
+    for (int k = 0; k < 6; ++k) {  // L y = P b
+      double t = b[rS[k]];
+      for (int j = 0; j < k; ++j) t -= S[rS[k]][j] * w[j];
+      w[k] = t;
+    }
+    for (int k = 5; k >= 0; --k) {
+      const double* sk = S[rS[k]];
+      for (int j = k + 1; j < 6; ++j) w[k] -= sk[j] * w[j];
+      w[k] /= sk[k] != 0.0 ? sk[k] : 1e-30;
+    }
+    Vec12 m;
+    for (int j = 0; j < 6; ++j) m[3 + j] = w[j];
+    for (int side = 0; side < 2; ++side) {
+      const double(&g)[6][9] = side == 0 ? g0 : g3;
+      const int* r = side == 0 ? r0 : r3;
+      double u[3];
+      for (int k = 2; k >= 0; --k) {
+        const double* gk = g[r[k]];
+        double t = 0.0;
+        for (int j = 0; j < 6; ++j) t -= gk[3 + j] * w[j];
+        for (int j = k + 1; j < 3; ++j) t -= gk[j] * u[j];
+        u[k] = t / (gk[k] != 0.0 ? gk[k] : 1e-30);
+      }
+      for (int k = 0; k < 3; ++k) m[side == 0 ? k : 9 + k] = u[k];
+    }
+    return m;
+  }
+};
+
+/// max over the six relations m_{3i+j} m_{3(i+1)+j+1} = m_{3i+j+1} m_{3(i+1)+j} of a monomial
+/// vector, relative to |z|²: zero for a null vector of M of the form x4^i x5^j.
+double structure_residual(const Vec12& z) {
+  double r = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const int a = 3 * i + j, b = 3 * (i + 1) + j + 1, c = 3 * i + j + 1, e = 3 * (i + 1) + j;
+      r = std::max(r, std::abs(z[a] * z[b] - z[c] * z[e]));
+    }
+  return r / z.squaredNorm();
+}
+
+/// a + 2πk in [−π, π].
+double wrap_angle(double a) {
+  if (std::abs(a) > M_PI) a -= kTwoPi * std::round(a / kTwoPi);
+  return a;
+}
+
+constexpr int kDetSamples = 17;  // det M(θ) is a trigonometric polynomial of degree 8 (see solve)
+
+}  // namespace
+
+namespace {
+
+/// θ3' with det M(θ3') = 0 from the determinant: det M(θ) = det M(x3) / (1 + x3²)^12 and det M(x3)
+/// has the factor (1 + x3²)^4 (Raghavan–Roth), so det M(θ) is a trigonometric polynomial of degree
+/// 8, interpolated exactly from 17 equispaced values and solved on the circle (no half-angle
+/// singularity at θ3' = π). Returns −1 where the polynomial cannot tell its roots apart (|det|
+/// within its rounding of zero over an interval, as in root clusters): the eigenvalues decide.
+int determinant_roots(const Coeffs* C, double* th, bool* dbl) {
+  static const auto grid = [] {
+    std::array<double, 2 * kDetSamples> g{};
+    for (int j = 0; j < kDetSamples; ++j)
+      g[j] = std::cos(kTwoPi * j / kDetSamples), g[kDetSamples + j] = std::sin(kTwoPi * j / kDetSamples);
+    return g;
+  }();
+  double v[kDetSamples];
+  for (int j = 0; j < kDetSamples; ++j) v[j] = Reduced(C, grid[j], grid[kDetSamples + j]).det;
+  double a[9], b[9];
+  for (int k = 0; k <= 8; ++k) {
+    double sa = 0.0, sb = 0.0;
+    for (int j = 0; j < kDetSamples; ++j) {
+      const int m = (j * k) % kDetSamples;
+      sa += v[j] * grid[m], sb += v[j] * grid[kDetSamples + m];
+    }
+    a[k] = (k == 0 ? 1.0 : 2.0) * sa / kDetSamples, b[k] = 2.0 * sb / kDetSamples;
+  }
+  bool unresolved = false;
+  const int n = poly::trig_real_roots(a, b, 8, th, 1e-6, dbl, &unresolved);
+  return unresolved ? -1 : n;
+}
+
+/// θ3' with det M(θ3') = 0 from the eigenvalues: M(x3) (1 + x3²) = M0 + x3 M1 + x3² M2 in the
+/// half-angle tangent x3 = tan(θ3'/2); the eigenvalues of the 24 × 24 companion matrix of M2⁻¹ M(x)
+/// (fixed size, no allocation), or with M2 ill-conditioned (a solution near θ3' = π) of the QZ
+/// pencil, whose infinite eigenvalues are θ3' = π.
+int eigenvalue_roots(const Coeffs* C, double* th) {
+  int nth = 0;
+  const Mat12 M[3] = {lift(C[0] + C[1]), lift(2.0 * C[2]), lift(C[0] - C[1])};
+  const Eigen::PartialPivLU<Mat12> lu2(M[2]);
+  if (lu2.rcond() > 1e-9) {
+    Eigen::Matrix<double, 24, 24> Cm = Eigen::Matrix<double, 24, 24>::Zero();
+    Cm.topRightCorner<12, 12>().setIdentity();
+    Cm.bottomLeftCorner<12, 12>() = -lu2.solve(M[0]);
+    Cm.bottomRightCorner<12, 12>() = -lu2.solve(M[1]);
+    const Eigen::EigenSolver<Eigen::Matrix<double, 24, 24>> es(Cm, false);
+    if (es.info() != Eigen::Success) throw std::runtime_error("General6R: the eigenvalue iteration did not converge");
+    for (int k = 0; k < 24; ++k) {
+      const std::complex<double> x = es.eigenvalues()[k];
+      if (std::abs(x.imag()) <= 1e-6 * (1.0 + std::abs(x))) th[nth++] = 2.0 * std::atan(x.real());
+    }
+  } else {
+    const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen({M[0], M[1], M[2]});
+    for (int k = 0; k < eig.values.size() && nth < 24; ++k) {
+      const std::complex<double> x = eig.values[k];
+      if (std::abs(x.imag()) <= 1e-6 * (1.0 + std::abs(x))) th[nth++] = 2.0 * std::atan(x.real());
+    }
+    if (eig.infinite > 0 && nth < 24) th[nth++] = M_PI;
+  }
+  return nth;
+}
+
+}  // namespace
+
 int General6R::solve(const Mat4& T, double* out, int capacity) const {
   // right side G3⁻¹ Rz(−θ2) G2⁻¹ Rz(−θ1) G1⁻¹ T G7⁻¹ on the 16-point (θ1, θ2) grid, fitted in X12, 1
   const Mat4 Tp = lie::inverse_se3(G_[0]) * T * lie::inverse_se3(G_[6]);
@@ -163,55 +362,51 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
   const Eigen::HouseholderQR<Eigen::Matrix<double, 14, 8>> qr(B);
   const Eigen::Matrix<double, 14, 14> Qfull = qr.householderQ();
   const Eigen::Matrix<double, 6, 14> N = Qfull.rightCols<6>().transpose();  // N B = 0
+  // 6 equations C(θ3') m9 = 0, C = C0 + cos θ3' C1 + sin θ3' C2, in the monomials m9 = x4^i x5^j
+  // (i, j ≤ 2) of the half-angle tangents of θ4', θ5' (X45 (1 + x4²)(1 + x5²) = K m9); rows scaled
+  // to unit size
   static const Eigen::Matrix<double, 9, 9> K = half_angle_map();
-  const Eigen::Matrix<double, 6, 9> S0 = N * A0, S1 = N * A1, S2 = N * A2;
-  const Eigen::Matrix<double, 6, 9> C[3] = {(S0 + S1) * K, 2.0 * S2 * K, (S0 - S1) * K};
-  using Mat12 = Eigen::Matrix<double, 12, 12>;
-  Mat12 M[3];
-  for (int k = 0; k < 3; ++k) {
-    M[k].setZero();
-    M[k].block<6, 9>(0, 0) = C[k];
-    M[k].block<6, 9>(6, 3) = C[k];  // the same equations times x4
+  Coeffs C[3] = {N * A0 * K, N * A1 * K, N * A2 * K};
+  for (int r = 0; r < 6; ++r) {
+    const double size = std::sqrt(C[0].row(r).squaredNorm() + C[1].row(r).squaredNorm() + C[2].row(r).squaredNorm());
+    if (!(size > 0.0)) return 0;
+    for (Coeffs& Ck : C) Ck.row(r) /= size;
   }
-  // Real x3 with M(x3) m = 0, and m. With M2 well conditioned: the eigenvalues alone of the 24 × 24
-  // companion matrix of M2⁻¹ M(x) (fixed size, no allocation), then m as the null vector of M(x3)
-  // from its full-pivoting LU; otherwise (x3 near infinity, a singular M2) the QZ pencil.
+
+  // θ3' with det M(θ3') = 0 (M = lift(C), 12 × 12: the equations and the same times x4), and m as
+  // the null vector of M(θ3'): inverse iteration on the reduced equations (two fixed right-hand
+  // sides). A null space of dimension two (two solutions sharing θ3, a double root of the
+  // determinant) shows as a vector without the monomial structure; the two solutions' vectors are
+  // then the combinations α z0 + β z1 that have it: a quadratic in α : β. A simple root of the
+  // determinant whose vector lacks the structure is inaccurate: the eigenvalues decide then.
+  static constexpr double rhs[2][6] = {{0.3, 0.62, 0.94, 1.26, 1.58, 1.9}, {1.7, -1.1, 0.45, 1.3, -0.8, 0.95}};
   int nroots = 0;
   double roots[24];
   Eigen::Matrix<double, 12, 24> nulls;
-  const Eigen::PartialPivLU<Mat12> lu2(M[2]);
-  if (lu2.rcond() > 1e-9) {
-    Eigen::Matrix<double, 24, 24> Cm = Eigen::Matrix<double, 24, 24>::Zero();
-    Cm.topRightCorner<12, 12>().setIdentity();
-    Cm.bottomLeftCorner<12, 12>() = -lu2.solve(M[0]);
-    Cm.bottomRightCorner<12, 12>() = -lu2.solve(M[1]);
-    const Eigen::EigenSolver<Eigen::Matrix<double, 24, 24>> es(Cm, false);
-    if (es.info() != Eigen::Success) throw std::runtime_error("General6R: the eigenvalue iteration did not converge");
-    for (int k = 0; k < 24; ++k) {
-      const std::complex<double> x = es.eigenvalues()[k];
-      if (std::abs(x.imag()) > 1e-6 * (1.0 + std::abs(x))) continue;
-      const Eigen::FullPivLU<Mat12> lu(M[0] + x.real() * M[1] + x.real() * x.real() * M[2]);
-      const Mat12 U = lu.matrixLU().triangularView<Eigen::Upper>();
-      // U z = 0 with the last free unknowns set (the pivots are decreasing: U11 ≈ 0, and U10 ≈ 0
-      // too when two solutions share θ3, a two-dimensional null space)
-      const bool two = std::abs(U(10, 10)) <= 1e-7 * std::abs(U(0, 0));
-      Eigen::Matrix<double, 12, 1> z[2];
-      for (int b = 0; b < (two ? 2 : 1); ++b) {
-        z[b].setZero();
-        z[b][11 - b] = 1.0;
-        for (int i = two ? 9 : 10; i >= 0; --i)
-          z[b][i] = -U.row(i).segment(i + 1, 11 - i).dot(z[b].segment(i + 1, 11 - i)) / U(i, i);
-        z[b] = lu.permutationQ() * z[b];
-      }
-      if (!two) {
-        roots[nroots] = x.real();
+  for (bool eigen = method_ == General6RMethod::Eigenvalues;; eigen = true) {
+    double th[24];
+    bool dbl[24] = {};
+    const int nth = eigen ? eigenvalue_roots(C, th) : determinant_roots(C, th, dbl);
+    if (nth < 0) continue;
+    nroots = 0;
+    bool retry = false;
+    for (int k = 0; k < nth && nroots < 24 && !retry; ++k) {
+      const Reduced R(C, std::cos(th[k]), std::sin(th[k]));
+      Vec12 z[2] = {R.null_vector(rhs[0]), R.null_vector(rhs[1])};
+      if (!z[0].allFinite() || !z[1].allFinite()) continue;
+      z[0].normalize();
+      if (!dbl[k] && structure_residual(z[0]) <= 1e-6) {
+        roots[nroots] = th[k];
         nulls.col(nroots++) = z[0];
         continue;
       }
-      // the null vectors of the two solutions are the combinations α z0 + β z1 with the monomial
-      // structure m_{3i+j} m_{3(i+1)+j+1} = m_{3i+j+1} m_{3(i+1)+j}: a quadratic in α : β (the
-      // best-scaled of these six relations)
-      double best[3] = {0, 0, 0}, size = -1.0;
+      if (!eigen && !dbl[k]) {
+        retry = true;
+        continue;
+      }
+      z[1] -= z[1].dot(z[0]) * z[0];
+      z[1].normalize();
+      double best[3] = {0, 0, 0}, size = -1.0;  // the best-scaled of the six relations
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 2; ++j) {
           const int a = 3 * i + j, bb = 3 * (i + 1) + j + 1, c = 3 * i + j + 1, e = 3 * (i + 1) + j;
@@ -224,45 +419,40 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
       double t[2];  // α/β (β = 1), or β/α = 0 when the quadratic's leading coefficient vanishes
       const int nt = poly::real_roots(best, 2, t);
       for (int r = 0; r < nt && nroots < 24; ++r) {
-        roots[nroots] = x.real();
+        roots[nroots] = th[k];
         nulls.col(nroots++) = (t[r] * z[0] + z[1]).normalized();
       }
+      if (nt == 0) {  // not a monomial vector in the span either: the first one alone
+        roots[nroots] = th[k];
+        nulls.col(nroots++) = z[0];
+      }
     }
-  } else {
-    const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen({M[0], M[1], M[2]});
-    for (int k = 0; k < eig.values.size() && nroots < 24; ++k) {
-      const std::complex<double> x = eig.values[k];
-      if (std::abs(x.imag()) > 1e-6 * (1.0 + std::abs(x))) continue;
-      Eigen::VectorXcd v = eig.vectors.col(k);
-      int big = 0;
-      v.cwiseAbs().maxCoeff(&big);
-      roots[nroots] = x.real();
-      nulls.col(nroots++) = (v / v[big]).real();
-    }
+    if (!retry) break;
   }
 
   double found[16][6];
   int count = 0;
   for (int k = 0; k < nroots; ++k) {
-    const double x3 = roots[k];
-    const Eigen::Matrix<double, 12, 1> m = nulls.col(k);  // m_{3i+j} ∝ x4^i x5^j
+    const Vec12 m = nulls.col(k);  // m_{3i+j} ∝ x4^i x5^j
     // x4 = m_{3(i+1)+j} / m_{3i+j} and x5 = m_{3i+j+1} / m_{3i+j} from the pair of largest norm,
     // as the half angle atan2(numerator, denominator): x = ∞ (θ' = π) is then no special case
+    auto norm2 = [&](int a) { return m[a] * m[a]; };
     int d4 = 0, d5 = 0;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        if (std::hypot(m[3 * i + j + 3], m[3 * i + j]) > std::hypot(m[d4 + 3], m[d4])) d4 = 3 * i + j;
+        if (norm2(3 * i + j + 3) + norm2(3 * i + j) > norm2(d4 + 3) + norm2(d4)) d4 = 3 * i + j;
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 2; ++j)
-        if (std::hypot(m[3 * i + j + 1], m[3 * i + j]) > std::hypot(m[d5 + 1], m[d5])) d5 = 3 * i + j;
+        if (norm2(3 * i + j + 1) + norm2(3 * i + j) > norm2(d5 + 1) + norm2(d5)) d5 = 3 * i + j;
+    // cos u = (d² − n²) / (d² + n²), sin u = 2 n d / (d² + n²) for u = 2 atan2(n, d)
+    const double n4 = m[d4 + 3], e4 = m[d4], n5 = m[d5 + 1], e5 = m[d5];
+    const double r4 = n4 * n4 + e4 * e4, r5 = n5 * n5 + e5 * e5;
+    const double u3 = roots[k], c3 = std::cos(u3), s3 = std::sin(u3);
     double q[6];
-    q[2] = 2.0 * std::atan(x3) + offset_[0];
-    q[3] = 2.0 * std::atan2(m[d4 + 3], m[d4]) + offset_[1];
-    q[4] = 2.0 * std::atan2(m[d5 + 1], m[d5]) + offset_[2];
-    const double u3 = q[2] - offset_[0], u4 = q[3] - offset_[1], u5 = q[4] - offset_[2];
-    const Vec9 x45 = products(std::cos(u4), std::sin(u4), std::cos(u5), std::sin(u5));
-    const Vec14 rhs = (A0 + std::cos(u3) * A1 + std::sin(u3) * A2) * x45;
-    const Eigen::Matrix<double, 8, 1> x12 = qr.solve(rhs);
+    q[2] = u3 + offset_[0], q[3] = 2.0 * detail::atan2(n4, e4) + offset_[1], q[4] = 2.0 * detail::atan2(n5, e5) + offset_[2];
+    const Vec9 x45 = products((e4 * e4 - n4 * n4) / r4, 2.0 * n4 * e4 / r4, (e5 * e5 - n5 * n5) / r5, 2.0 * n5 * e5 / r5);
+    const Vec14 rhs14 = (A0 + c3 * A1 + s3 * A2) * x45;
+    const Eigen::Matrix<double, 8, 1> x12 = qr.solve(rhs14);
     q[0] = detail::atan2(x12[4], x12[5]);
     q[1] = detail::atan2(x12[6], x12[7]);
     q[5] = 0.0;
@@ -270,7 +460,7 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     const Mat4 R6 = G_[6] * lie::inverse_se3(chain_.fk(qv)) * T * lie::inverse_se3(G_[6]);  // Rz(θ6)
     q[5] = detail::atan2(R6(1, 0), R6(0, 0));
     if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2)) continue;  // kept at 1e-10
-    for (double& a : q) a = std::remainder(a, kTwoPi);
+    for (double& a : q) a = wrap_angle(a);
     bool dup = false;
     for (int s = 0; s < count && !dup; ++s) {
       double dist = 0.0;

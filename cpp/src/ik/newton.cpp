@@ -27,7 +27,7 @@ bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, doubl
     V << dw, dp - dw.cross(Vec3(F.topRightCorner<3, 1>()));
     if (fixed < 0) {
       const Eigen::Matrix<double, 6, 6> Js = J;
-      qv += Js.fullPivLu().solve(V);
+      qv += Js.partialPivLu().solve(V);
     } else {
       Eigen::Matrix<double, 6, 5> Jr;
       for (int j = 0, k = 0; j < 6; ++j)

@@ -1,6 +1,7 @@
 #include "screwkit/poly/roots.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace screwkit::poly {
@@ -36,6 +37,75 @@ double bracketed_root(const double* c, int deg, double lo, double hi, double plo
     x = xn;
   }
   return x;
+}
+
+
+/// p, p′, p″ of the trigonometric polynomial at θ (cos kθ, sin kθ by rotation from cos θ, sin θ).
+void trig_eval(const double* a, const double* b, int n, double t, double* v) noexcept {
+  const double c1 = std::cos(t), s1 = std::sin(t);
+  double ck = 1.0, sk = 0.0, p = a[0], d = 0.0, dd = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    const double cn = ck * c1 - sk * s1;
+    sk = sk * c1 + ck * s1, ck = cn;
+    const double u = a[k] * ck + b[k] * sk, w = b[k] * ck - a[k] * sk;
+    p += u, d += k * w, dd -= k * k * u;
+  }
+  v[0] = p, v[1] = d, v[2] = dd;
+}
+
+constexpr int kTrigGrid = 128;  // the sampling grid on the circle
+
+/// cos kθ_j and sin kθ_j, k = 1 … 16, θ_j = 2π j / 128 (row k − 1, contiguous in j).
+struct TrigTable {
+  double c[16][kTrigGrid], s[16][kTrigGrid];
+};
+const TrigTable& trig_table() {
+  static const TrigTable table = [] {
+    TrigTable t{};
+    for (int k = 1; k <= 16; ++k)
+      for (int j = 0; j < kTrigGrid; ++j) {
+        const int m = (k * j) % kTrigGrid;  // exact argument reduction
+        t.c[k - 1][j] = std::cos(2.0 * M_PI * m / kTrigGrid), t.s[k - 1][j] = std::sin(2.0 * M_PI * m / kTrigGrid);
+      }
+    return t;
+  }();
+  return table;
+}
+
+/// Newton on p (order 0) or p′ (order 1) from t, kept inside [lo, hi] (else bisection on the values
+/// flo, fhi of opposite signs there), until a step is ≤ 1e-8 (the result then is good to ~1e-16).
+/// v gets p, p′, p″ at the last evaluation.
+double trig_newton(const double* a, const double* b, int n, int order, double t, double lo, double hi, double flo,
+                   double* v) noexcept {
+  for (int it = 0; it < 60; ++it) {
+    trig_eval(a, b, n, t, v);
+    const double f = v[order], df = v[order + 1];
+    if (f == 0.0) return t;
+    if ((f > 0.0) == (flo > 0.0)) lo = t, flo = f;
+    else hi = t;
+    const double tn = df != 0.0 ? t - f / df : 0.5 * (lo + hi);
+    if (std::abs(tn - t) <= 1e-8 && tn >= std::min(lo, hi) && tn <= std::max(lo, hi)) return tn;
+    t = (tn > std::min(lo, hi) && tn < std::max(lo, hi)) ? tn : 0.5 * (lo + hi);
+    if (std::abs(hi - lo) <= 1e-15) return t;
+  }
+  return t;
+}
+
+/// The root in [sa, sb] ⊂ [0, 1] of the cubic c0 + c1 s + c2 s² + c3 s³, monotonic there with values
+/// of opposite signs at the ends: safeguarded Newton.
+double cubic_root(const double* c, double sa, double sb, double fa) noexcept {
+  double s = 0.5 * (sa + sb);
+  for (int it = 0; it < 60; ++it) {
+    const double f = ((c[3] * s + c[2]) * s + c[1]) * s + c[0], df = (3.0 * c[3] * s + 2.0 * c[2]) * s + c[1];
+    if (f == 0.0) return s;
+    if ((f > 0.0) == (fa > 0.0)) sa = s, fa = f;
+    else sb = s;
+    double sn = df != 0.0 ? s - f / df : 0.5 * (sa + sb);
+    if (!(sn > std::min(sa, sb) && sn < std::max(sa, sb))) sn = 0.5 * (sa + sb);
+    if (std::abs(sn - s) <= 1e-12) return sn;
+    s = sn;
+  }
+  return s;
 }
 
 }  // namespace
@@ -122,6 +192,121 @@ int real_roots(const double* c, int deg, double* roots, double imag_tol, bool* c
     }
   }
   return n;
+}
+
+namespace {
+
+/// Root isolation of a trigonometric polynomial on grid intervals (see trig_real_roots).
+struct TrigRoots {
+  const double *a, *b;
+  int n;
+  double B4, floor, imag_tol;
+  double* roots;
+  bool* dbl;
+  int count = 0;
+  bool unresolved = false;  // an ambiguity left at the resolution limit
+
+  void add(double t, bool is_double) noexcept {
+    if (count == 2 * n) return;
+    if (dbl) dbl[count] = is_double;
+    roots[count++] = t;
+  }
+
+  /// The roots in (t0, t0 + h] from p, p′ at the ends.
+  void interval(double t0, double h, double p0, double p1, double d0, double d1) noexcept {
+    auto sgn = [](double v) { return (v > 0.0) - (v < 0.0); };
+    // |p − H| ≤ E and |p′ − H′| ≤ E1 for the cubic Hermite interpolant H (max|p⁗| ≤ B4), plus rounding
+    const double h3 = h * h * h, E = h3 * h / 384.0 * B4 + floor, E1 = 0.02 * h3 * B4 + n * floor;
+    const bool can_split = h3 * h / 384.0 * B4 > floor && h > 1e-12;
+    const double c[4] = {p0, h * d0, 3.0 * (p1 - p0) - h * (2.0 * d0 + d1), 2.0 * (p0 - p1) + h * (d0 + d1)};
+    auto H = [&](double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; };
+    auto dH = [&](double s) { return (3.0 * c[3] * s + 2.0 * c[2]) * s + c[1]; };
+    if (sgn(p0) * sgn(p1) > 0 && std::min(std::abs(p0), std::abs(p1)) > E && sgn(d0) * sgn(d1) > 0) {
+      // the common case: H monotonic (H′ keeps its sign: at the ends and at its vertex), no root
+      const double sv = c[3] != 0.0 ? -c[2] / (3.0 * c[3]) : -1.0;
+      if (!(sv > 0.0 && sv < 1.0) || sgn(dH(sv)) == sgn(d0)) return;
+    }
+    // breakpoints: the ends and H's extrema inside
+    double s[4] = {0.0}, f[4] = {p0};
+    int nb = 1;
+    double e[2];
+    const int ne = real_roots_quadratic(c[1], 2.0 * c[2], 3.0 * c[3], e);
+    if (ne == 2 && e[0] > e[1]) std::swap(e[0], e[1]);
+    for (int k = 0; k < ne; ++k)
+      if (e[k] > 0.0 && e[k] < 1.0) s[nb] = e[k], f[nb++] = H(e[k]);
+    s[nb] = 1.0, f[nb++] = p1;
+    // H tells p's roots apart unless it comes within 2E of zero at an extremum or within E at an
+    // end without crossing, or crosses with slope within 2E1: then halve the interval (E shrinks
+    // 16-fold)
+    double sr[3];
+    bool ambiguous = false;
+    for (int k = 1; k + 1 < nb; ++k) ambiguous = ambiguous || std::abs(f[k]) <= 2.0 * E;
+    for (int k = 0; k + 1 < nb; ++k) {
+      // a piece without a sign change has no root unless an end is within E of zero; one with
+      // has one unless H crosses too slowly
+      sr[k] = sgn(f[k]) * sgn(f[k + 1]) < 0 ? cubic_root(c, s[k], s[k + 1], f[k]) : -1.0;
+      ambiguous = ambiguous || (sr[k] < 0.0 ? std::min(std::abs(f[k]), std::abs(f[k + 1])) <= E
+                                            : std::abs(dH(sr[k])) <= 2.0 * E1 * h);
+    }
+    if (ambiguous && can_split) {
+      double v[3];
+      trig_eval(a, b, n, t0 + 0.5 * h, v);
+      interval(t0, 0.5 * h, p0, v[0], d0, v[1]);
+      interval(t0 + 0.5 * h, 0.5 * h, v[0], p1, v[1], d1);
+      return;
+    }
+    unresolved = unresolved || ambiguous;
+    for (int k = 0; k + 1 < nb; ++k) {
+      if (k > 0 && std::abs(f[k]) <= 2.0 * E) {
+        // a near-touching extremum (at the resolution limit): located on p′, p there exact; a
+        // touch of zero, or a turn back within what a complex pair θ ± iη (η ≤ imag_tol) gives, is
+        // one root
+        double v[3], vlo[3];
+        const double lo = t0 + s[k - 1] * h, hi = t0 + s[k + 1] * h;
+        trig_eval(a, b, n, lo, vlo);
+        const double te = trig_newton(a, b, n, 1, t0 + s[k] * h, lo, hi, vlo[1], v);
+        trig_eval(a, b, n, te, v);
+        if (v[0] == 0.0 || (sgn(f[k - 1]) == sgn(v[0]) && sgn(f[k + 1]) == sgn(v[0]) && sgn(v[2]) == sgn(v[0]) &&
+                            std::abs(v[0]) <= 0.5 * std::abs(v[2]) * imag_tol * imag_tol))
+          add(te, true);
+      }
+      if (sr[k] < 0.0) continue;
+      double v[3];  // one root in the piece: Newton on p from H's
+      add(trig_newton(a, b, n, 0, t0 + sr[k] * h, t0 + s[k] * h, t0 + s[k + 1] * h, f[k], v), false);
+    }
+    if (p1 == 0.0) add(t0 + h, d1 == 0.0);
+  }
+};
+
+}  // namespace
+
+int trig_real_roots(const double* a, const double* b, int n, double* roots, double imag_tol, bool* double_root,
+                    bool* unresolved) noexcept {
+  if (unresolved) *unresolved = false;
+  if (n < 1 || n > 16) return 0;
+  const TrigTable& tab = trig_table();
+  constexpr int N = kTrigGrid;
+  double p[N + 1], d[N + 1];
+  for (int j = 0; j < N; ++j) p[j] = a[0], d[j] = 0.0;
+  double size = std::abs(a[0]), B4 = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    const double ak = a[k], bk = b[k];
+    for (int j = 0; j < N; ++j) {
+      p[j] += ak * tab.c[k - 1][j] + bk * tab.s[k - 1][j];
+      d[j] += k * (bk * tab.c[k - 1][j] - ak * tab.s[k - 1][j]);
+    }
+    size += std::abs(ak) + std::abs(bk);
+    B4 += double(k) * k * k * k * (std::abs(ak) + std::abs(bk));
+  }
+  if (!(size > 0.0) || !std::isfinite(size)) return 0;
+  p[N] = p[0], d[N] = d[0];
+  TrigRoots r{a, b, n, B4, 1e-14 * size, imag_tol, roots, double_root};
+  if (p[0] == 0.0) r.add(0.0, d[0] == 0.0);
+  const double h = 2.0 * M_PI / N;
+  for (int j = 0; j < N; ++j) r.interval(j * h, h, p[j], p[j + 1], d[j], d[j + 1]);
+  if (r.count > 0 && p[0] == 0.0 && roots[r.count - 1] >= 2.0 * M_PI) --r.count;  // θ = 2π is θ = 0
+  if (unresolved) *unresolved = r.unresolved;
+  return r.count;
 }
 
 }  // namespace screwkit::poly

@@ -8,6 +8,12 @@
 
 namespace screwkit::ik {
 
+/// How General6R finds θ3 from the 12 × 12 matrix polynomial M (both then share the rest).
+enum class General6RMethod {
+  Determinant,  ///< det M(θ3) as a degree-8 trigonometric polynomial, interpolated and solved on the circle
+  Eigenvalues,  ///< the 24 × 24 companion (or, M2 ill-conditioned, QZ) eigenvalues of M(x3), x3 = tan(θ3'/2)
+};
+
 /// General 6R inverse kinematics. With joint frames F_i (z along axis i at home), the chain is
 /// T = G1 Rz(θ1) G2 Rz(θ2) … G6 Rz(θ6) G7, so Rz(θ3) G4 Rz(θ4) G5 Rz(θ5) G6 = G3⁻¹ Rz(−θ2) G2⁻¹
 /// Rz(−θ1) G1⁻¹ T G7⁻¹ Rz(−θ6); its third and fourth columns l, p are free of θ6. These 6
@@ -27,13 +33,14 @@ class General6R {
   /// Throws std::invalid_argument unless the chain has 6 revolute joints and the elimination is
   /// regular for it: three fixed probe poses must give back their angles (special geometry, e.g.
   /// the intersecting and parallel axes of Pieper and UR arms, makes B or the pencil singular).
-  explicit General6R(const Chain& chain);
+  explicit General6R(const Chain& chain, General6RMethod method = General6RMethod::Determinant);
 
   /// All real solutions for T (angles in (−π, π], limits not applied), at most 16, distinct to
   /// 1e-7; writes min(k, capacity) rows of 6 to out and returns k.
   int solve(const Mat4& T, double* out, int capacity) const;
 
   const Chain& chain() const noexcept { return chain_; }
+  General6RMethod method() const noexcept { return method_; }
 
  private:
   Chain chain_;
@@ -41,6 +48,7 @@ class General6R {
   double offset_[3];                    // θ3, θ4, θ5 = half-angle variable + offset
   Eigen::Matrix<double, 14, 27> left_;  // (1, c3', s3') ⊗ X45' coefficients of the 14 left quantities
   double scale_;                        // reach (position unit of the tolerance)
+  General6RMethod method_;
 };
 
 }  // namespace screwkit::ik

@@ -1,4 +1,5 @@
-// Real roots of low-degree univariate polynomials, for closed-form inverse kinematics.
+// Real roots of low-degree univariate polynomials (closed-form inverse kinematics) and of
+// trigonometric polynomials (the general 6R's determinant in one joint angle).
 #pragma once
 
 namespace screwkit::poly {
@@ -16,5 +17,18 @@ int real_roots(const double* c, int deg, double* roots, double imag_tol = 1e-6, 
 /// Roots of a + b x + c x² = 0 (stable form, no cancellation); a double root is returned once, as
 /// are two roots whose discriminant is below rel_tol·b² (a double root split by rounding).
 int real_roots_quadratic(double a, double b, double c, double* roots, double rel_tol = 1e-14) noexcept;
+
+/// Real roots θ ∈ [0, 2π) of p(θ) = a[0] + Σ_{k=1..n} (a[k] cos kθ + b[k] sin kθ) (n ≤ 16, b[0]
+/// unused), at most 2n, ascending. p and p′ are sampled on 128 points; on each interval p is within
+/// E = h⁴/384 · Σ k⁴ (|a_k| + |b_k|) of the cubic Hermite interpolant H, so H's extrema split it into
+/// pieces with one sign change each, whose roots are found by Newton (from H's root) to full
+/// precision. An extremum with |H| ≤ 2E is located on p; where p touches zero there, or turns back
+/// towards it as a complex pair θ ± iη with η ≤ imag_tol would, it is one root (a near-double root),
+/// flagged in `double_root` when given. Ambiguous intervals are halved (E shrinks 16-fold) down to
+/// the rounding level of the coefficients (1e-14 of their sum); `unresolved`, when given, is set if
+/// an ambiguity remains there (a root cluster or a flat stretch within rounding of zero: the roots
+/// reported there are then unreliable). Returns the count.
+int trig_real_roots(const double* a, const double* b, int n, double* roots, double imag_tol = 1e-6,
+                    bool* double_root = nullptr, bool* unresolved = nullptr) noexcept;
 
 }  // namespace screwkit::poly
