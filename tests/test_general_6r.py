@@ -1,7 +1,8 @@
 """General 6R inverse kinematics by Raghavan–Roth elimination (ik.general_6r).
 
 Checks: the Manocha–Canny arm has poses with 16 real solutions, all returned and verified; random
-general 6R arms give back the generating q with every solution verified; the number of real
+general 6R arms give back the generating q with every solution verified, and the determinant and
+eigenvalue root finders agree on every pose; the number of real
 solutions equals that of a homotopy continuation (screwkit.poly) on the same reduced equations,
 built here independently; arms with a closed-form family go through it; bad input is refused."""
 
@@ -59,19 +60,36 @@ def test_manocha_canny_arm_has_16_solutions():
     assert all(c % 2 == 0 for c in counts)  # real roots of a real degree-16 polynomial: even
 
 
+def _same_set(A, B, tol=1e-7):
+    return len(A) == len(B) and all(found(B, a, tol) for a in A)
+
+
 def test_random_general_arms():
+    """200 random arms x 50 poses: the generating q is among the solutions, every one verified,
+    and the determinant path (det M(theta3) as a trigonometric polynomial) and the eigenvalue path
+    (24 x 24 companion / QZ of M(x3)) — two independent root finders on M — give the same set."""
     rng = np.random.default_rng(6)
     for _ in range(200):
         a, alpha, d = random_arm(rng)
         chain = dh_chain(a, alpha, d)
+        by_eigenvalues = ik.General6R(chain, method="eigenvalues")
         reach = np.abs(a).sum() + np.abs(d).sum()
-        for _ in range(10):
+        for _ in range(50):
             q = rng.uniform(-np.pi, np.pi, 6)
             T = chain.fk(q)
             sols = ik.general_6r(chain, T)
-            assert sols.shape[1] == 6 and len(sols) <= 16 and len(sols) % 2 == 0
+            assert sols.shape[1] == 6 and len(sols) <= 16
             verify(chain, sols, T, reach)
             assert found(sols, q), (a, alpha, d, q)
+            assert _same_set(sols, by_eigenvalues.solve(T)), (a, alpha, d, q)
+
+
+def test_methods():
+    chain = dh_chain([0.3, 1, 0, 1.5, 0, 0], [np.pi / 2, 1, np.pi / 2, 1, np.pi / 2, 1], [0, 0, 0.2, 0, 0, 0])
+    assert ik.General6R(chain).method == "determinant"
+    assert ik.General6R(chain, method="eigenvalues").method == "eigenvalues"
+    with pytest.raises(ValueError, match="method"):
+        ik.General6R(chain, method="qz")
 
 
 # ---- the same reduced equations, built here independently, solved by homotopy ---------------

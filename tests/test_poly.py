@@ -205,3 +205,80 @@ def test_matrix_polynomial_eigen_repeated_eigenvalues():
     x, V, inf = poly.matrix_polynomial_eigen([-np.eye(2), np.eye(2)])
     np.testing.assert_allclose(x, [1.0, 1.0])
     assert np.isfinite(V).all() and np.allclose(np.linalg.norm(V, axis=0), 1.0)
+
+
+# ---- trigonometric polynomials: real roots on the circle -------------------------------------
+
+def _trig_coefficients(f, n):
+    """a (n+1,), b (n,) of a trigonometric polynomial of degree <= n from 4n samples (numpy FFT)."""
+    N = 4 * n
+    c = np.fft.rfft(f(2 * np.pi * np.arange(N) / N)) / N
+    return np.concatenate([[c[0].real], 2 * c[1:n + 1].real]), -2 * c[1:n + 1].imag
+
+
+def _circle_distance(x, y):
+    return np.abs(np.angle(np.exp(1j * (np.asarray(x) - np.asarray(y)))))
+
+
+@pytest.mark.parametrize("n", [1, 3, 8, 16])
+def test_trig_real_roots_of_products_of_sines(n):
+    """prod_i sin((theta - r_i) / 2) over 2n roots is a degree-n trigonometric polynomial; some roots
+    put in clusters 1e-2 and 1e-4 apart."""
+    rng = np.random.default_rng(n)
+    for trial in range(20):
+        r = (np.arange(2 * n) + rng.uniform(0.2, 0.8, 2 * n)) * np.pi / n  # stratified: separated
+        if n >= 3 and trial % 2:
+            r[1], r[2] = r[0] + 1e-2, r[0] + 2e-2      # a cluster of three
+            r[4] = r[3] + 1e-4                           # a close pair
+        r = np.sort(np.mod(r, 2 * np.pi))
+        a, b = _trig_coefficients(lambda t: np.prod([np.sin((t - ri) / 2) for ri in r], axis=0), n)
+        got = poly.trig_real_roots(a, b)
+        assert not got.unresolved
+        assert len(got.roots) == 2 * n, (r, got.roots)
+        assert np.all(np.diff(got.roots) > 0) and 0 <= got.roots[0] and got.roots[-1] < 2 * np.pi
+        # accuracy: to rounding for separated roots, to the coefficients' conditioning in clusters
+        err = _circle_distance(got.roots, r)
+        gap = np.minimum(_circle_distance(r, np.roll(r, 1)), _circle_distance(r, np.roll(r, -1)))
+        assert err[gap > 0.1].max(initial=0) < 1e-9 and err.max() < 1e-6
+
+
+def test_trig_real_roots_match_the_unit_circle_roots_of_the_z_polynomial():
+    """Random coefficients: the real roots are the arguments of the roots of
+    z^n p(z) = sum_k ((a_k + i b_k) z^(n-k) + (a_k - i b_k) z^(n+k)) / 2 on |z| = 1 (numpy.roots)."""
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        n = rng.integers(1, 10)
+        a, b = rng.normal(size=n + 1) / np.arange(1, n + 2), rng.normal(size=n) / np.arange(2, n + 2)
+        c = np.zeros(2 * n + 1, complex)  # coefficients of z^0 ... z^2n
+        c[n] = a[0]
+        for k in range(1, n + 1):
+            c[n + k] += (a[k] - 1j * b[k - 1]) / 2
+            c[n - k] += (a[k] + 1j * b[k - 1]) / 2
+        z = np.roots(c[::-1])
+        on_circle = np.abs(np.abs(z) - 1) < 1e-6
+        if np.any((np.abs(np.abs(z) - 1) < 1e-3) & ~on_circle):
+            continue  # a near-real complex pair: ill-posed for this comparison
+        want = np.sort(np.mod(np.angle(z[on_circle]), 2 * np.pi))
+        got = poly.trig_real_roots(a, b)
+        assert len(got.roots) == len(want)
+        if len(want):
+            assert _circle_distance(got.roots, want).max() < 1e-7
+
+
+def test_trig_real_roots_double_roots_and_bad_input():
+    # (1 - cos(theta - 1)) (2 + cos theta): a double root at theta = 1, reported once and flagged
+    a, b = _trig_coefficients(lambda t: (1 - np.cos(t - 1)) * (2 + np.cos(t)), 2)
+    got = poly.trig_real_roots(a, b)
+    assert len(got.roots) == 1 and got.double_root[0] and abs(got.roots[0] - 1) < 1e-6
+    # a nearly double pair (a complex pair within imag_tol of the axis) is one root too
+    a, b = _trig_coefficients(lambda t: (1 + 1e-14 - np.cos(t - 1)) * (2 + np.cos(t)), 2)
+    assert len(poly.trig_real_roots(a, b).roots) == 1
+    assert len(poly.trig_real_roots([0.5, 1.0], [0.0]).roots) == 2        # cos = -1/2
+    assert len(poly.trig_real_roots([1.5, 1.0], [0.0]).roots) == 0        # cos = -3/2
+    assert len(poly.trig_real_roots([0.0, 0.0], [0.0]).roots) == 0        # identically zero: no roots reported
+    with pytest.raises(ValueError, match="n \\+ 1"):
+        poly.trig_real_roots([1.0, 2.0, 3.0], [1.0])
+    with pytest.raises(ValueError):
+        poly.trig_real_roots([1.0, np.nan], [0.0])
+    with pytest.raises(ValueError):
+        poly.trig_real_roots(np.ones(18), np.ones(17))

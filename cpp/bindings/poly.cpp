@@ -8,6 +8,7 @@
 #include "convert.hpp"
 #include "screwkit/poly/elimination.hpp"
 #include "screwkit/poly/homotopy.hpp"
+#include "screwkit/poly/roots.hpp"
 
 namespace screwkit::bind {
 
@@ -36,6 +37,27 @@ auto value_errors(F&& f) {
 }  // namespace
 
 void bind_poly(py::module_& m) {
+  m.def(
+      "trig_real_roots",
+      [](py::handle a_obj, py::handle b_obj, double imag_tol) {
+        const Array a = checked(a_obj, "a", {-1}), b = checked(b_obj, "b", {-1});
+        const int n = static_cast<int>(b.shape(0));
+        if (n < 1 || n > 16 || a.shape(0) != n + 1)
+          throw py::value_error("trig_real_roots: a must have n + 1 and b n entries (the cos and sin coefficients), 1 <= n <= 16; got " +
+                                std::to_string(a.shape(0)) + " and " + std::to_string(b.shape(0)));
+        double bb[17] = {0.0}, roots[32];
+        bool dbl[32];
+        std::copy(b.data(), b.data() + n, bb + 1);
+        bool unresolved = false;
+        const int k = poly::trig_real_roots(a.data(), bb, n, roots, imag_tol, dbl, &unresolved);
+        py::array_t<double> r = new_array<double>({k});
+        py::array_t<bool> d = new_array<bool>({k});
+        std::copy(roots, roots + k, r.mutable_data());
+        std::copy(dbl, dbl + k, d.mutable_data());
+        return py::make_tuple(r, d, unresolved);
+      },
+      arg("a"), arg("b"), arg("imag_tol") = 1e-6,
+      "Real roots in [0, 2π) of a[0] + Σ a[k] cos kθ + b[k−1] sin kθ: (roots, double_root flags, unresolved).");
   m.def(
       "sylvester_resultant",
       [](py::handle p, py::handle q) {

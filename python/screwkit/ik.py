@@ -74,8 +74,11 @@ def general_6r(chain: Chain, T) -> np.ndarray:
     The 14 equations A(theta3) X45 = B X12 (the third and fourth columns of
     Rz(theta3) G4 Rz(theta4) G5 Rz(theta5) G6 = G3^-1 Rz(-theta2) G2^-1 Rz(-theta1) G1^-1 T G7^-1 and the
     8 made from them) are fitted exactly from samples on a grid of angles; the left null space of B,
-    half-angle tangents and one multiplication by x4 give a 12 x 12 quadratic matrix polynomial in
-    x3, solved as a 24 x 24 generalized eigenproblem; the other joints come from its eigenvectors,
+    half-angle tangents of theta4, theta5 and one multiplication by x4 give M(theta3) m = 0 (12 x 12).
+    det M(theta3) is a trigonometric polynomial of degree 8, interpolated from 17 values and solved
+    on the circle (``poly.trig_real_roots``); where it cannot resolve a root cluster the pose is
+    redone by the 24 x 24 companion / QZ eigenvalues of M(x3) (``General6R(chain,
+    method="eigenvalues")`` always does that). The other joints come from the null vectors,
     B X12 = A X45 and the remaining rotation, and every candidate is Newton-polished on fk.
 
     Chains with a closed-form family (``classify(chain).family != 'none'``: Pieper arms, parallel

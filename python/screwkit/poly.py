@@ -6,6 +6,11 @@ homotopy continuation), used as independent checks on the inverse kinematics and
   n deg_x P + m deg_x Q (higher ones can come out as rounding-size values). Computed from the
   Sylvester determinant at points of the unit circle, interpolated by the inverse DFT.
 * ``sylvester_matrix(a, b)`` — the Sylvester matrix of two univariate polynomials.
+* ``trig_real_roots(a, b)`` — the real roots in [0, 2pi) of the trigonometric polynomial
+  a[0] + sum_k a[k] cos k theta + b[k-1] sin k theta (degree n <= 16): isolated on a 128-point grid
+  with a bound on the cubic Hermite interpolant's error, ambiguous intervals halved down to the
+  coefficients' rounding level, each root Newton-polished. The general 6R solver uses it on
+  det M(theta3).
 * ``matrix_polynomial_eigen(M)`` — all finite x and v != 0 with (M[0] + x M[1] + ... + x^d M[d]) v = 0,
   by the companion linearization solved as a generalized (QZ) eigenproblem (a singular M[d] gives
   eigenvalues at infinity, counted, not returned).
@@ -26,8 +31,8 @@ import numpy as np
 
 from ._core import poly as _poly
 
-__all__ = ["sylvester_resultant", "sylvester_matrix", "matrix_polynomial_eigen", "dialytic", "Dialytic",
-           "solve_homotopy", "HomotopySolutions"]
+__all__ = ["sylvester_resultant", "sylvester_matrix", "trig_real_roots", "TrigRoots", "matrix_polynomial_eigen",
+           "dialytic", "Dialytic", "solve_homotopy", "HomotopySolutions"]
 
 
 def sylvester_resultant(p, q) -> np.ndarray:
@@ -38,6 +43,25 @@ def sylvester_resultant(p, q) -> np.ndarray:
 def sylvester_matrix(a, b) -> np.ndarray:
     """The (m + n) x (m + n) Sylvester matrix of a(y), b(y), coefficients in increasing powers."""
     return _poly.sylvester_matrix(np.asarray(a, dtype=complex), np.asarray(b, dtype=complex))
+
+
+class TrigRoots(NamedTuple):
+    """Real roots of a trigonometric polynomial, ascending in [0, 2pi)."""
+
+    roots: np.ndarray        # (k,)
+    double_root: np.ndarray  # (k,) bool: a (near-)double root, reported once
+    unresolved: bool         # some roots lie in a cluster or flat stretch within rounding of zero
+
+
+def trig_real_roots(a, b, imag_tol: float = 1e-6) -> TrigRoots:
+    """Real roots in [0, 2pi) of a[0] + sum_{k=1..n} (a[k] cos k theta + b[k-1] sin k theta), 1 <= n <= 16.
+
+    A local minimum of |p| that a complex pair theta +- i eta with eta <= imag_tol would produce counts
+    as one (double) root, flagged. ``unresolved`` says that an interval stayed ambiguous down to the
+    coefficients' rounding level (roots there are ill-determined by the coefficients).
+    """
+    roots, dbl, unresolved = _poly.trig_real_roots(a, b, imag_tol)
+    return TrigRoots(roots, dbl, bool(unresolved))
 
 
 def matrix_polynomial_eigen(M: Sequence, inf_tol: float = 1e-12) -> Tuple[np.ndarray, np.ndarray, int]:

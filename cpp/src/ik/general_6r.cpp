@@ -120,6 +120,8 @@ General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain)
         Y.row(row) = quantities(rz(c3, s3) * G_[3] * rz(c4, s4) * G_[4] * rz(c5, s5) * G_[5]).transpose();
       }
   left_ = (fit_operator(B) * Y).transpose();
+  const Eigen::Matrix<double, 9, 9> K = half_angle_map();
+  for (int k = 0; k < 3; ++k) leftK_.middleCols<9>(9 * k) = left_.middleCols<9>(9 * k) * K;
   // Self-check: for special geometry (intersecting or parallel axes, as in Pieper and UR arms) B
   // loses rank or the pencil is singular and the elimination finds nothing; three fixed test poses
   // must give back the angles that made them.
@@ -353,20 +355,23 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     const Mat4 U = G2i * rz(kGridC[a], -kGridS[a]) * Tp;
     for (int b = 0; b < 4; ++b) Y.row(4 * a + b) = quantities(G3i * rz(kGridC[b], -kGridS[b]) * U).transpose();
   }
-  const Eigen::Matrix<double, 14, 9> Q = (right_fit() * Y).transpose();
+  const Eigen::Matrix<double, 14, 9> Q = right_fit().lazyProduct(Y).transpose();
   if (!Q.allFinite()) return 0;  // a pose so far away that p·p overflows: unreachable
   Eigen::Matrix<double, 14, 9> A0 = left_.leftCols<9>();
   A0.col(8) -= Q.col(8);
   const Eigen::Matrix<double, 14, 9> A1 = left_.middleCols<9>(9), A2 = left_.rightCols<9>();
-  const Eigen::Matrix<double, 14, 8> B = Q.leftCols<8>();
-  const Eigen::HouseholderQR<Eigen::Matrix<double, 14, 8>> qr(B);
-  const Eigen::Matrix<double, 14, 14> Qfull = qr.householderQ();
-  const Eigen::Matrix<double, 6, 14> N = Qfull.rightCols<6>().transpose();  // N B = 0
+  const Eigen::HouseholderQR<Eigen::Matrix<double, 14, 8>> qr(Q.leftCols<8>());
+  Eigen::Matrix<double, 14, 6> Nt = Eigen::Matrix<double, 14, 6>::Zero();  // the last 6 columns of Q
+  Nt.bottomRows<6>().setIdentity();
+  Nt.applyOnTheLeft(qr.householderQ());
+  const Eigen::Matrix<double, 6, 14> N = Nt.transpose();  // N B = 0
   // 6 equations C(θ3') m9 = 0, C = C0 + cos θ3' C1 + sin θ3' C2, in the monomials m9 = x4^i x5^j
-  // (i, j ≤ 2) of the half-angle tangents of θ4', θ5' (X45 (1 + x4²)(1 + x5²) = K m9); rows scaled
-  // to unit size
+  // (i, j ≤ 2) of the half-angle tangents of θ4', θ5' (X45 (1 + x4²)(1 + x5²) = K m9, AK
+  // precomputed: A0 K = (left A0) K − Q8 K8); rows scaled to unit size
   static const Eigen::Matrix<double, 9, 9> K = half_angle_map();
-  Coeffs C[3] = {N * A0 * K, N * A1 * K, N * A2 * K};
+  Eigen::Matrix<double, 14, 9> A0K = leftK_.leftCols<9>();
+  A0K.noalias() -= Q.col(8) * K.row(8);
+  Coeffs C[3] = {N.lazyProduct(A0K), N.lazyProduct(leftK_.middleCols<9>(9)), N.lazyProduct(leftK_.rightCols<9>())};
   for (int r = 0; r < 6; ++r) {
     const double size = std::sqrt(C[0].row(r).squaredNorm() + C[1].row(r).squaredNorm() + C[2].row(r).squaredNorm());
     if (!(size > 0.0)) return 0;

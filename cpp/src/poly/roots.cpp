@@ -235,18 +235,18 @@ struct TrigRoots {
     for (int k = 0; k < ne; ++k)
       if (e[k] > 0.0 && e[k] < 1.0) s[nb] = e[k], f[nb++] = H(e[k]);
     s[nb] = 1.0, f[nb++] = p1;
-    // H tells p's roots apart unless it comes within 2E of zero at an extremum or within E at an
-    // end without crossing, or crosses with slope within 2E1: then halve the interval (E shrinks
-    // 16-fold)
+    // H tells p's roots apart unless it comes within 2E of zero at an extremum, or within E at a
+    // flat end without crossing, or crosses with slope within 2E1: then halve the interval (E
+    // shrinks 16-fold)
     double sr[3];
     bool ambiguous = false;
     for (int k = 1; k + 1 < nb; ++k) ambiguous = ambiguous || std::abs(f[k]) <= 2.0 * E;
     for (int k = 0; k + 1 < nb; ++k) {
-      // a piece without a sign change has no root unless an end is within E of zero; one with
-      // has one unless H crosses too slowly
+      // a piece without a sign change has no root unless an end is within E of zero with a slope
+      // within 2E1 (p may turn there); one with a sign change has one unless H crosses that slowly
       sr[k] = sgn(f[k]) * sgn(f[k + 1]) < 0 ? cubic_root(c, s[k], s[k + 1], f[k]) : -1.0;
-      ambiguous = ambiguous || (sr[k] < 0.0 ? std::min(std::abs(f[k]), std::abs(f[k + 1])) <= E
-                                            : std::abs(dH(sr[k])) <= 2.0 * E1 * h);
+      auto flat_end = [&](int e) { return std::abs(f[e]) <= E && std::abs(dH(s[e])) <= 2.0 * E1 * h; };
+      ambiguous = ambiguous || (sr[k] < 0.0 ? flat_end(k) || flat_end(k + 1) : std::abs(dH(sr[k])) <= 2.0 * E1 * h);
     }
     if (ambiguous && can_split) {
       double v[3];
@@ -259,16 +259,16 @@ struct TrigRoots {
     for (int k = 0; k + 1 < nb; ++k) {
       if (k > 0 && std::abs(f[k]) <= 2.0 * E) {
         // a near-touching extremum (at the resolution limit): located on p′, p there exact; a
-        // touch of zero, or a turn back within what a complex pair θ ± iη (η ≤ imag_tol) gives, is
-        // one root
+        // touch of zero or a dip through it, or a turn back within what a complex pair θ ± iη
+        // (η ≤ imag_tol) gives, is one root
         double v[3], vlo[3];
         const double lo = t0 + s[k - 1] * h, hi = t0 + s[k + 1] * h;
         trig_eval(a, b, n, lo, vlo);
         const double te = trig_newton(a, b, n, 1, t0 + s[k] * h, lo, hi, vlo[1], v);
         trig_eval(a, b, n, te, v);
-        if (v[0] == 0.0 || (sgn(f[k - 1]) == sgn(v[0]) && sgn(f[k + 1]) == sgn(v[0]) && sgn(v[2]) == sgn(v[0]) &&
-                            std::abs(v[0]) <= 0.5 * std::abs(v[2]) * imag_tol * imag_tol))
-          add(te, true);
+        const bool same = sgn(f[k - 1]) == sgn(v[0]) && sgn(f[k + 1]) == sgn(v[0]);
+        if (!same || (sgn(v[2]) == sgn(v[0]) && std::abs(v[0]) <= 0.5 * std::abs(v[2]) * imag_tol * imag_tol))
+          add(te, true);  // (a dip through zero within rounding: a double root split by it)
       }
       if (sr[k] < 0.0) continue;
       double v[3];  // one root in the piece: Newton on p from H's

@@ -1,5 +1,5 @@
-// Inverse kinematics of a general 6R chain by Raghavan–Roth elimination (Roth's slides; Manocha–
-// Canny's eigenvalue form): all real solutions, up to 16.
+// Inverse kinematics of a general 6R chain by Raghavan–Roth elimination (Roth's slides; the
+// determinant solved on the circle, or Manocha–Canny's eigenvalue form): all real solutions, up to 16.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,12 +22,18 @@ enum class General6RMethod {
 /// θ1, θ2 (without the 1), A = A0 + c3 A1 + s3 A2 (14 × 9) and B (14 × 8). The coefficients are
 /// fitted exactly from samples of the two sides on a grid of angles (left once per chain, right per
 /// pose). The left null space of B removes X12: 6 equations in X45; the half-angle tangents of
-/// θ3, θ4, θ5 (measured from fixed offsets, away from π) and one more set multiplied by x4 give
-/// M(x3) m = 0, M = M0 + x3 M1 + x3² M2 (12 × 12, m the monomials x4^i x5^j, i ≤ 3, j ≤ 2): the
-/// eigenvalues of the 24 × 24 companion matrix of M2⁻¹ M, m as the null vector of M(x3) (full
-/// pivoting LU); with M2 ill-conditioned, the 24 × 24 generalized (QZ) eigenproblem instead. θ4, θ5 come from ratios of the eigenvector, θ1, θ2 from
-/// B X12 = A X45, θ6 from the remaining rotation; each candidate is Newton-polished on fk and kept
-/// when fk matches T to 1e-10 (position relative to the reach, rotation in rad).
+/// θ4, θ5 (measured from fixed offsets) and one more set multiplied by x4 give M(θ3) m = 0
+/// (12 × 12, m the monomials x4^i x5^j, i ≤ 3, j ≤ 2, M = M0 + cos θ3' M1 + sin θ3' M2).
+/// θ3 (Determinant, the default): det M(θ3') is a trigonometric polynomial of degree 8 (the
+/// half-angle form's factor (1 + x3²)^4 divided out), interpolated from 17 values computed by an LU
+/// that skips M's zero blocks, its real roots isolated on the circle (poly::trig_real_roots); where
+/// it cannot resolve a root cluster (|det| within rounding of zero over an interval) or a root's
+/// null vector is not a monomial vector, the pose is redone by the eigenvalues (Eigenvalues: the
+/// 24 × 24 companion matrix of M(x3) = M0 + x3 M1 + x3² M2, x3 = tan(θ3'/2), or its QZ pencil when
+/// M2 is ill-conditioned). m is the null vector of M(θ3) by inverse iteration (two vectors and a
+/// quadratic for two solutions sharing θ3); θ4, θ5 from ratios of m, θ1, θ2 from B X12 = A X45,
+/// θ6 from the remaining rotation; each candidate is Newton-polished on fk and kept when fk
+/// matches T to 1e-10 (position relative to the reach, rotation in rad).
 class General6R {
  public:
   /// Throws std::invalid_argument unless the chain has 6 revolute joints and the elimination is
@@ -47,6 +53,7 @@ class General6R {
   Mat4 G_[7];
   double offset_[3];                    // θ3, θ4, θ5 = half-angle variable + offset
   Eigen::Matrix<double, 14, 27> left_;  // (1, c3', s3') ⊗ X45' coefficients of the 14 left quantities
+  Eigen::Matrix<double, 14, 27> leftK_;  // the same in the monomials of the half-angle tangents x4, x5
   double scale_;                        // reach (position unit of the tolerance)
   General6RMethod method_;
 };
