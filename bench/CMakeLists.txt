@@ -16,6 +16,10 @@ target_compile_definitions(bench_kinematics_screwkit PRIVATE SCREWKIT_BENCH_PINO
 add_executable(bench_ik bench_ik.cpp)
 target_link_libraries(bench_ik PRIVATE screwkit)
 
+# General 6R IK, screwkit only (IK-Geo is timed from Python by bench_general_6r.py, same arms and poses).
+add_executable(bench_general_6r bench_general_6r.cpp)
+target_link_libraries(bench_general_6r PRIVATE screwkit)
+
 if(SCREWKIT_BENCH_PINOCCHIO)
   if(NOT pinocchio_DIR)
     find_package(Python COMPONENTS Interpreter QUIET)

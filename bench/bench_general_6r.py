@@ -1,24 +1,28 @@
-"""General 6R inverse kinematics: screwkit ik.general_6r (Raghavan–Roth elimination) vs IK-Geo's
-gen_six_dof (a 2D search), same poses, one process, interleaved rounds (bench_harness).
+"""General 6R inverse kinematics: screwkit (Raghavan–Roth elimination; Python single calls and
+one-thread batches, and the C++ figures of bench_general_6r --json) vs IK-Geo's gen_six_dof (a 2D
+search), same arms and poses, one process, interleaved rounds (bench_harness).
 
-Arms: the Manocha–Canny arm (DH a = (0.3, 1, 0, 1.5, 0, 0), d = (0, 0, 0.2, 0, 0, 0),
-α = (π/2, 1, π/2, 1, π/2, 1)) and random general 6R arms (DH a, d uniform in [−1, 1], α uniform).
+Arms and poses are those of bench_general_6r.cpp (SplitMix64, bit for bit): the Manocha–Canny arm
+(DH a = (0.3, 1, 0, 1.5, 0, 0), d = (0, 0, 0.2, 0, 0, 0), α = (π/2, 1, π/2, 1, π/2, 1)) and random
+general 6R arms k = 1…4 (DH a, d uniform in [−1, 1), α in [−π, π), seed 20261213 + k); the poses of
+arm r are fk(q), q uniform in [−π, π)^6 (seed 20261313 + r), the first --poses of the C++ pool.
 IK-Geo gets the axes H and offsets P of the same chain (P between points on consecutive axes) and
 the rotation R R_homeᵀ transposed, as it expects; its forward kinematics is checked against ours.
 Accuracy: a solution is exact when fk(q) matches T to 1e-9 (max |ΔT|); "found" counts poses whose
 generating q is among the exact solutions (mod 2π, 1e-6).
 
-  python bench/bench_general_6r.py [--rounds N] [--poses N] [--arms N] [--markdown]
+  python bench/bench_general_6r.py [--rounds N] [--poses N] [--arms N] [--cxx-json F] [--markdown]
 """
 
 import argparse
+import json
 import os
 import sys
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_harness import Op, cycler, fmt_stat, run_interleaved, stat  # noqa: E402
+from bench_harness import Op, cycler, fmt_stat, run_interleaved, splitmix64_uniform, stat  # noqa: E402
 
 from screwkit import Chain, ik  # noqa: E402
 
@@ -28,10 +32,14 @@ except ImportError:  # the comparison columns are left out
     ik_geo = None
 
 
-def arms(n_random, rng):
+ARM_SEED, POSE_SEED = 20261213, 20261313
+
+
+def arms(n_random):
     out = [("Manocha–Canny", [0.3, 1, 0, 1.5, 0, 0], [np.pi / 2, 1, np.pi / 2, 1, np.pi / 2, 1], [0, 0, 0.2, 0, 0, 0])]
-    for k in range(n_random):
-        out.append((f"random {k + 1}", rng.uniform(-1, 1, 6), rng.uniform(-np.pi, np.pi, 6), rng.uniform(-1, 1, 6)))
+    for k in range(1, n_random + 1):
+        u = splitmix64_uniform(ARM_SEED + k, 18, 0.0, 1.0).reshape(6, 3)  # per joint: a, alpha, d
+        out.append((f"random {k}", 2 * u[:, 0] - 1, np.pi * (2 * u[:, 1] - 1), 2 * u[:, 2] - 1))
     return out
 
 
@@ -63,40 +71,56 @@ def main():
     ap.add_argument("--poses", type=int, default=200)
     ap.add_argument("--arms", type=int, default=4)
     ap.add_argument("--batch-ms", type=float, default=20.0)
+    ap.add_argument("--cxx-json", default=None, help="bench_general_6r --json output: adds the screwkit C++ rows")
     ap.add_argument("--markdown", action="store_true")
     args = ap.parse_args()
-    rng = np.random.default_rng(20261213)
+    cxx = {}
+    if args.cxx_json and os.path.exists(args.cxx_json):
+        with open(args.cxx_json) as f:
+            cxx = json.load(f)
     ops, rows = [], []
-    for name, a, alpha, d in arms(args.arms, rng):
+    for r, (name, a, alpha, d) in enumerate(arms(args.arms)):
         chain = Chain.from_dh(a, alpha, d, [0.0] * 6, "RRRRRR", convention="standard")
-        Q = rng.uniform(-np.pi, np.pi, (args.poses, 6))
+        Q = splitmix64_uniform(POSE_SEED + r, args.poses * 6, -np.pi, np.pi).reshape(args.poses, 6)
         T = chain.fk_batch(Q)
         solver = ik.General6R(chain)
-        res = {"screwkit": accuracy(chain, Q, T, [solver.solve(t) for t in T])}
-        ops.append(Op(name, "screwkit general_6r", lambda f=solver.solve, n=cycler(list(T)): f(n())))
+        res = {"screwkit Python": accuracy(chain, Q, T, [solver.solve(t) for t in T])}
+        ops.append(Op(name, "screwkit Python", lambda f=solver.solve, n=cycler(list(T)): f(n())))
+        S, idx = ik.solve_batch(chain, T, num_threads=1, limits=False)
+        res["screwkit Python batch (1 thread)"] = accuracy(chain, Q, T, [S[idx == k] for k in range(len(T))])
+        ops.append(Op(name, "screwkit Python batch (1 thread)",
+                      lambda c=chain, Ts=T: ik.solve_batch(c, Ts, num_threads=1, limits=False), len(T)))
         if ik_geo is not None:
             g, R_home = ik_geo_robot(chain)
             Rg, pg = g.forward_kinematics(Q[0].tolist())
             fk_check = max(np.abs(np.asarray(Rg).T - T[0][:3, :3] @ R_home.T).max(), np.abs(np.asarray(pg) - T[0][:3, 3]).max())
             assert fk_check < 1e-12, f"IK-Geo's model of {name} differs: {fk_check}"
             gin = [((t[:3, :3] @ R_home.T).T.tolist(), t[:3, 3].tolist()) for t in T]
-            res["IK-Geo"] = accuracy(chain, Q, T, [[q for q, _ in g.get_ik(R, p)] for R, p in gin])
+            res["IK-Geo gen_six_dof"] = accuracy(chain, Q, T, [[q for q, _ in g.get_ik(R, p)] for R, p in gin])
             ops.append(Op(name, "IK-Geo gen_six_dof", lambda f=g.get_ik, n=cycler(gin): f(*n())))
         rows.append((name, res))
     run_interleaved(ops, args.rounds, args.batch_ms)
     times = {(op.row, op.lib): op.results for op in ops}
     print(f"- {args.rounds} interleaved rounds, ~{args.batch_ms:g} ms batches; {args.poses} poses per arm; "
-          f"ik-geo {'installed' if ik_geo else 'not installed'}\n")
+          f"ik-geo {'installed' if ik_geo else 'not installed'}; C++ rows from {args.cxx_json if cxx else '(none)'} "
+          f"(1024 poses per arm, the Python poses first)\n")
     print("| arm | library | µs per pose, median [p25–p75] | returned per pose | exact per pose | generating q found | max error |")
     print("|---|---|---:|---:|---:|---:|---:|")
     for name, res in rows:
+        if name in cxx:
+            c = cxx[name]
+            print(f"| {name} | screwkit C++ | {c['median_us']:.1f} [{c['p25_us']:.1f}–{c['p75_us']:.1f}] | "
+                  f"{c['mean_solutions']:.2f} | {c['mean_solutions']:.2f} | {c['found']:.3f} | "
+                  f"{max(c['max_pos_err'], c['max_rot_err']):.1e} |")
         for lib, r in res.items():
-            key = (name, "screwkit general_6r" if lib == "screwkit" else "IK-Geo gen_six_dof")
-            print(f"| {name} | {lib} | {fmt_stat(times[key])} | {r['returned']:.2f} | {r['exact']:.2f} | "
+            print(f"| {name} | {lib} | {fmt_stat(times[(name, lib)])} | {r['returned']:.2f} | {r['exact']:.2f} | "
                   f"{r['found']:.3f} | {r['worst']:.1e} |")
     if ik_geo is not None:
-        ratios = [stat(times[(n, 'IK-Geo gen_six_dof')])[0] / stat(times[(n, 'screwkit general_6r')])[0] for n, _ in rows]
-        print(f"\nSpeed-up (IK-Geo median / screwkit median): {min(ratios):.0f}–{max(ratios):.0f}×")
+        ratios = [stat(times[(n, 'IK-Geo gen_six_dof')])[0] / stat(times[(n, 'screwkit Python')])[0] for n, _ in rows]
+        print(f"\nSpeed-up (IK-Geo median / screwkit Python single-call median): {min(ratios):.0f}–{max(ratios):.0f}×")
+        if cxx:
+            ratios = [stat(times[(n, 'IK-Geo gen_six_dof')])[0] / cxx[n]["median_us"] for n, _ in rows if n in cxx]
+            print(f"Speed-up (IK-Geo median / screwkit C++ median): {min(ratios):.0f}–{max(ratios):.0f}×")
 
 
 if __name__ == "__main__":

@@ -108,9 +108,15 @@ CXX_ID="$("$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$BUILD_DIR/CMakeCache.tx
     (cd /tmp && "$PYTHON" "$HERE/bench_ik.py" --rounds "$PY_ROUNDS" --check "$IK_CHECK" --pin "$PIN_ONE" \
       --cxx-json "$BUILD_DIR/bench_ik.json" --markdown) || echo "- **bench_ik.py exited with status $?**"
     echo
-    echo "## General 6R IK — Python: screwkit general_6r vs IK-Geo gen_six_dof (\`bench_general_6r.py\`)"
+    rm -f "$BUILD_DIR/bench_general_6r.json"
+    echo "## General 6R IK — C++, screwkit, both methods (\`bench_general_6r\`)"
     echo
-    (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_general_6r.py" --markdown) \
+    "${PIN[@]}" "$B/bench_general_6r" --markdown --json "$BUILD_DIR/bench_general_6r.json" \
+      || echo "- **bench_general_6r exited with status $?**"
+    echo
+    echo "## General 6R IK — screwkit (C++, Python, Python batch) vs IK-Geo gen_six_dof (\`bench_general_6r.py\`)"
+    echo
+    (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_general_6r.py" --cxx-json "$BUILD_DIR/bench_general_6r.json" --markdown) \
       || echo "- **bench_general_6r.py exited with status $?**"
     echo
   fi

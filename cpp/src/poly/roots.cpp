@@ -153,7 +153,8 @@ int real_roots(const double* c, int deg, double* roots, double imag_tol, bool* c
   double d[4], crit[3];
   for (int k = 1; k <= deg; ++k) d[k - 1] = k * c[k];
   int ncrit = real_roots(d, deg - 1, crit, 0.0, nullptr);
-  std::sort(crit, crit + ncrit);
+  for (int i = 1; i < ncrit; ++i)  // ascending (≤ 3 of them)
+    for (int j = i; j > 0 && crit[j] < crit[j - 1]; --j) std::swap(crit[j], crit[j - 1]);
   double bound = 0.0;
   for (int k = 0; k < deg; ++k) bound = std::max(bound, std::abs(c[k] / c[deg]));
   bound += 1.0;

@@ -1,0 +1,194 @@
+// General 6R inverse kinematics from C++: screwkit::ik::General6R::solve on the Manocha–Canny arm
+// and four random general 6R arms (IK-Geo, the anchor, is a Python/Rust package timed by
+// bench_general_6r.py on exactly the same arms and poses, which reads this program's --json).
+//
+// Arms: Manocha–Canny (DH a = (0.3, 1, 0, 1.5, 0, 0), d = (0, 0, 0.2, 0, 0, 0), α = (π/2, 1, π/2, 1,
+// π/2, 1)); random arm k = 1…4: a, d uniform in [−1, 1), α uniform in [−π, π) from SplitMix64
+// (seed 20261213 + k, drawn a, α, d for joint 1, then joint 2, …). Poses of arm k: T = fk(q), q
+// uniform in [−π, π)^6 from SplitMix64 (seed 20261313 + k), a pool of 1024 (timing and accuracy).
+// Both methods of General6R are timed: the determinant (default) and the eigenvalues. Accuracy per
+// pose: max position error |p(fk(q)) − p(T)| (m) and rotation angle (rad) over the solutions, the
+// mean number of solutions, and whether the generating q is among them (mod 2π, 1e-6 rad).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "harness.hpp"
+#include "screwkit/ik/general_6r.hpp"
+#include "screwkit/kinematics/chain.hpp"
+
+namespace {
+
+using bench::do_not_optimize;
+using bench::kPool;
+using bench::make_batch;
+using bench::Op;
+using screwkit::Mat3;
+using screwkit::Mat4;
+using screwkit::Vec3;
+
+constexpr double kPi = M_PI;
+constexpr std::uint64_t kArmSeed = 20261213, kPoseSeed = 20261313;
+
+struct Arm {
+  std::string name;
+  double a[6], alpha[6], d[6];
+};
+
+std::vector<Arm> arms() {
+  std::vector<Arm> out;
+  out.push_back(Arm{"Manocha–Canny", {0.3, 1, 0, 1.5, 0, 0}, {kPi / 2, 1, kPi / 2, 1, kPi / 2, 1}, {0, 0, 0.2, 0, 0, 0}});
+  for (int k = 1; k <= 4; ++k) {
+    Arm arm{"random " + std::to_string(k), {}, {}, {}};
+    bench::SplitMix64 rng{kArmSeed + k};
+    for (int j = 0; j < 6; ++j) {
+      arm.a[j] = rng.uniform(-1, 1);
+      arm.alpha[j] = rng.uniform(-kPi, kPi);
+      arm.d[j] = rng.uniform(-1, 1);
+    }
+    out.push_back(arm);
+  }
+  return out;
+}
+
+struct Accuracy {
+  double pos = 0, rot = 0, mean_solutions = 0, found = 0;
+};
+
+void pose_error(const Mat4& A, const Mat4& B, double* pos, double* rot) {
+  *pos = (A.topRightCorner<3, 1>() - B.topRightCorner<3, 1>()).norm();
+  const Mat3 D = A.topLeftCorner<3, 3>().transpose() * B.topLeftCorner<3, 3>();
+  const Vec3 s(D(2, 1) - D(1, 2), D(0, 2) - D(2, 0), D(1, 0) - D(0, 1));
+  *rot = std::atan2(0.5 * s.norm(), 0.5 * (D.trace() - 1.0));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace screwkit;
+  int rounds = 101;
+  double target_us = 2000.0;
+  bool markdown = false;
+  const char* json = nullptr;
+  for (int a = 1; a < argc; ++a) {
+    if (!std::strcmp(argv[a], "--rounds") && a + 1 < argc) rounds = std::atoi(argv[++a]);
+    else if (!std::strcmp(argv[a], "--batch-us") && a + 1 < argc) target_us = std::atof(argv[++a]);
+    else if (!std::strcmp(argv[a], "--markdown")) markdown = true;
+    else if (!std::strcmp(argv[a], "--json") && a + 1 < argc) json = argv[++a];
+    else {
+      std::fprintf(stderr, "usage: %s [--rounds N] [--batch-us T] [--markdown] [--json FILE]\n", argv[0]);
+      return 2;
+    }
+  }
+  const std::vector<Arm> A = arms();
+  const std::size_t R = A.size();
+  const ik::General6RMethod methods[2] = {ik::General6RMethod::Determinant, ik::General6RMethod::Eigenvalues};
+  const char* method_names[2] = {"determinant", "eigenvalues"};
+  std::vector<Chain> chains;
+  std::vector<std::vector<Mat4>> T(R);
+  std::vector<std::vector<Eigen::Matrix<double, 6, 1>>> Q(R);
+  for (std::size_t r = 0; r < R; ++r) {
+    std::vector<DHRow> rows;
+    for (int j = 0; j < 6; ++j) rows.push_back(DHRow{A[r].a[j], A[r].alpha[j], A[r].d[j], 0.0, JointType::Revolute});
+    chains.push_back(Chain::from_dh(rows, DHConvention::Standard));
+    bench::SplitMix64 rng{kPoseSeed + r};
+    for (std::size_t k = 0; k < kPool; ++k) {
+      Eigen::Matrix<double, 6, 1> q;
+      for (int j = 0; j < 6; ++j) q[j] = rng.uniform(-kPi, kPi);
+      Q[r].push_back(q);
+      T[r].push_back(chains[r].fk(q));
+    }
+  }
+  std::vector<ik::General6R> solvers;  // arm r, method m at 2 r + m
+  for (std::size_t r = 0; r < R; ++r)
+    for (const ik::General6RMethod m : methods) solvers.emplace_back(chains[r], m);
+
+  std::vector<Accuracy> acc(2 * R);
+  for (std::size_t s = 0; s < solvers.size(); ++s) {
+    const std::size_t r = s / 2;
+    double out[6 * 16];
+    long total = 0;
+    int found = 0;
+    for (std::size_t k = 0; k < kPool; ++k) {
+      const int m = std::min(solvers[s].solve(T[r][k], out, 16), 16);
+      total += m;
+      bool hit = false;
+      for (int i = 0; i < m; ++i) {
+        const Eigen::Map<const Eigen::Matrix<double, 6, 1>> q(out + 6 * i);
+        double pe, re;
+        pose_error(chains[r].fk(q), T[r][k], &pe, &re);
+        acc[s].pos = std::max(acc[s].pos, pe);
+        acc[s].rot = std::max(acc[s].rot, re);
+        double dq = 0;
+        for (int j = 0; j < 6; ++j) dq = std::max(dq, std::abs(std::remainder(q[j] - Q[r][k][j], 2 * kPi)));
+        hit = hit || dq <= 1e-6;
+      }
+      found += hit;
+    }
+    acc[s].mean_solutions = static_cast<double>(total) / kPool;
+    acc[s].found = static_cast<double>(found) / kPool;
+  }
+
+  std::vector<Op> ops;
+  std::vector<std::vector<double>> bufs(solvers.size(), std::vector<double>(6 * 16));
+  for (std::size_t s = 0; s < solvers.size(); ++s) {
+    const ik::General6R* g = &solvers[s];
+    const Mat4* poses = T[s / 2].data();
+    double* out = bufs[s].data();
+    ops.push_back(Op{A[s / 2].name, method_names[s % 2], make_batch([g, poses, out](std::size_t i) {
+                       int k = g->solve(poses[i], out, 16);
+                       do_not_optimize(k);
+                       do_not_optimize(out[0]);
+                     }),
+                     1, {}});
+  }
+  bench::run_interleaved(ops, rounds, target_us);
+
+  std::printf("- bench_general_6r: screwkit::ik::General6R::solve(T, out, 16); %d interleaved rounds, ~%.0f µs batches, "
+              "%zu poses per arm (timing and accuracy)\n",
+              rounds, target_us, kPool);
+  std::printf("- random arms: DH a, d uniform in [−1, 1), α in [−π, π) (SplitMix64, seed %llu + k); poses: fk of q "
+              "uniform in [−π, π)^6 (seed %llu + arm index)\n\n",
+              static_cast<unsigned long long>(kArmSeed), static_cast<unsigned long long>(kPoseSeed));
+  if (markdown) {
+    std::printf("| arm | method | µs per pose, median [p25–p75] | solutions per pose | max position error (m) | "
+                "max rotation error (rad) | true q found |\n|---|---|---:|---:|---:|---:|---:|\n");
+  }
+  bool ok = true;
+  for (std::size_t s = 0; s < solvers.size(); ++s) {
+    const bench::Stat st = bench::stat_of(ops[s]);
+    const Accuracy& a = acc[s];
+    std::printf(markdown ? "| %s | %s | %.1f [%.1f–%.1f] | %.2f | %.1e | %.1e | %.4f |\n"
+                         : "%-16s %-12s %.1f [%.1f–%.1f] us  sols %.2f  pos %.1e m  rot %.1e rad  found %.4f\n",
+                A[s / 2].name.c_str(), method_names[s % 2], st.median / 1e3, st.p25 / 1e3, st.p75 / 1e3,
+                a.mean_solutions, a.pos, a.rot, a.found);
+    ok = ok && a.pos <= 1e-9 && a.rot <= 1e-9 && a.found == 1.0;
+  }
+  if (json) {  // for bench_general_6r.py --cxx-json (its "screwkit C++" rows)
+    std::FILE* f = std::fopen(json, "w");
+    if (!f) {
+      std::fprintf(stderr, "bench_general_6r: cannot write %s\n", json);
+      return 2;
+    }
+    std::fprintf(f, "{\n");
+    for (std::size_t s = 0; s < solvers.size(); s += 2) {
+      const bench::Stat st = bench::stat_of(ops[s]);
+      const Accuracy& a = acc[s];
+      std::fprintf(f,
+                   "%s  \"%s\": {\"median_us\": %.6g, \"p25_us\": %.6g, \"p75_us\": %.6g, \"mean_solutions\": %.6g, "
+                   "\"max_pos_err\": %.3e, \"max_rot_err\": %.3e, \"found\": %.6g}",
+                   s ? ",\n" : "", A[s / 2].name.c_str(), st.median / 1e3, st.p25 / 1e3, st.p75 / 1e3, a.mean_solutions,
+                   a.pos, a.rot, a.found);
+    }
+    std::fprintf(f, "\n}\n");
+    std::fclose(f);
+  }
+  if (!ok) {
+    std::fprintf(stderr, "bench_general_6r: an accuracy check failed (error > 1e-9 or a generating q missed)\n");
+    return 1;
+  }
+  return 0;
+}
