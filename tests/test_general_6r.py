@@ -258,3 +258,49 @@ def test_unreachable_and_overflowing_poses_in_a_batch():
     near = chain.fk(np.full(6, 0.4))
     S, idx = ik.solve_batch(chain, np.stack([far, near, far]), num_threads=3, limits=False)
     assert set(idx.tolist()) == {1} and found(S, np.full(6, 0.4))
+
+
+def test_theta3_at_the_half_angle_singularity():
+    """theta3' = pi (theta3 = the solver's internal offset (sqrt 5 - 1)/2 + pi), where the half-angle
+    tangent x3 is infinite: the determinant path works on the circle and finds it; so does the
+    eigenvalue path (an eigenvalue at infinity of the QZ pencil)."""
+    a, d = [0.3, 1, 0, 1.5, 0, 0], [0, 0, 0.2, 0, 0, 0]
+    chain = dh_chain(a, [np.pi / 2, 1, np.pi / 2, 1, np.pi / 2, 1], d)
+    rng = np.random.default_rng(12)
+    for method in ("determinant", "eigenvalues"):
+        g = ik.General6R(chain, method=method)
+        for _ in range(10):
+            q = rng.uniform(-np.pi, np.pi, 6)
+            q[2] = 0.5 * (np.sqrt(5) - 1) + np.pi
+            T = chain.fk(q)
+            sols = g.solve(T)
+            verify(chain, sols, T, 3.0)
+            assert found(sols, q), method
+
+
+def test_arms_near_a_closed_form_family():
+    """A PUMA 560 with its DH parameters perturbed by 1e-2 ... 1e-8 (a calibrated arm: wrist axes
+    that nearly meet, shoulder axes nearly parallel) has no family to 1e-9; the elimination is close
+    to degenerate there, so the family's closed form on the perturbed chain (Newton-polished) runs
+    too. Every solution verified; the generating q found in at least 98% of the poses at every
+    size (the rest: branches that Newton does not bring back from the nominal geometry, near
+    singular configurations)."""
+    t = robots.dh_table("puma560")
+    rng = np.random.default_rng(14)
+    for eps in (1e-2, 1e-3, 1e-4, 1e-6, 1e-8):
+        hits = total = 0
+        for _ in range(3):
+            a = np.array(t.a) + eps * rng.normal(size=6)
+            alpha = np.array(t.alpha) + eps * rng.normal(size=6)
+            d = np.array(t.d) + eps * rng.normal(size=6)
+            chain = dh_chain(a, alpha, d)
+            assert ik.classify(chain).family == "none"
+            reach = np.abs(a).sum() + np.abs(d).sum()
+            for _ in range(100):
+                q = rng.uniform(-np.pi, np.pi, 6)
+                T = chain.fk(q)
+                sols = ik.general_6r(chain, T)
+                verify(chain, sols, T, reach)
+                hits += found(sols, q)
+                total += 1
+        assert hits >= 0.98 * total, (eps, hits, total)

@@ -83,11 +83,8 @@ def general_6r(chain: Chain, T) -> np.ndarray:
 
     Chains with a closed-form family (``classify(chain).family != 'none'``: Pieper arms, parallel
     axes, the PUMA, UR arms) make the elimination degenerate; they are solved in closed form here.
-    Other special geometry the elimination cannot handle raises ValueError (a self-check at set-up)."""
-    if classify(chain).family != "none":
-        return solve(chain, T, limits=False)
-    solver = getattr(chain, "_general_6r", None)
-    if solver is None:
-        solver = General6R(chain)
-        chain._general_6r = solver
-    return solver.solve(T)
+    A chain within 1e-2 of a family (a calibrated arm whose wrist axes nearly meet) is solved both
+    ways, the family's closed form Newton-polished on this chain, and the union returned; the
+    elimination alone (which refuses nearly degenerate geometry after a self-check) is
+    ``General6R(chain).solve(T)``. This is ``solve(chain, T, limits=False)``."""
+    return solve(chain, T, limits=False)

@@ -495,13 +495,24 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
   if (class_.family == Family::None) {
     std::string why = "it is not a 6R chain";
     if (chain.dof() == 6) {
+      // A 6R arm near a family (a calibrated industrial arm: wrist axes that nearly meet) has the
+      // elimination close to degenerate; the family's closed form on this very chain, every branch
+      // Newton-polished on its fk, finds the solutions there. Both run; their union is returned.
+      if (tol < kNearFamilyTol && classify(chain, kNearFamilyTol).family != Family::None) {
+        try {
+          near_ = std::make_shared<const ClosedFormIK>(chain, kNearFamilyTol);
+        } catch (const std::invalid_argument&) {
+        }
+      }
       try {
         general_ = std::make_shared<const General6R>(chain);
+      } catch (const std::invalid_argument& e) {
+        why = e.what();
+      }
+      if (general_ || near_) {
         max_branches_ = 16;
         for (Axis& a : ax_) a.type = JointType::Revolute;
         return;
-      } catch (const std::invalid_argument& e) {
-        why = e.what();
       }
     }
     throw std::invalid_argument("no closed-form inverse kinematics for this chain (" + class_.name + "): " +
@@ -1017,7 +1028,9 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
 }
 
 bool ClosedFormIK::verify_and_refine(const Mat4& T, double* q, int fixed) const {
-  return detail::refine_on_fk(chain_, T, q, fixed, scale_, 6, 1e-3);
+  // a family that holds only approximately (a tolerance beyond 1e-6) leaves candidates further off
+  return defect_ > 1e-6 ? detail::refine_on_fk(chain_, T, q, fixed, scale_, 20, 0.3)
+                        : detail::refine_on_fk(chain_, T, q, fixed, scale_, 6, 1e-3);
 }
 
 int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOptions& opt,
@@ -1035,12 +1048,29 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
   }
   Raw raw[2 * kMaxBranches];  // the three-parallel quartic may add near-duplicates near its singularity
   int nraw = 0;
-  if (general_) {  // verified already (Newton-polished on fk to 1e-10)
+  if (general_ || near_) {  // verified already (Newton-polished on fk to 1e-10)
     double q[6 * kMaxBranches];
-    nraw = std::min(general_->solve(T, q, kMaxBranches), kMaxBranches);
-    for (int i = 0; i < nraw; ++i) {
-      std::copy(q + 6 * i, q + 6 * i + 6, raw[i].q);
-      raw[i].flags = 0, raw[i].residual = 0.0;
+    if (general_) {
+      try {
+        nraw = std::min(general_->solve(T, q, kMaxBranches), kMaxBranches);
+      } catch (const std::runtime_error&) {
+        if (!near_) throw;  // an eigenvalue iteration that did not converge: the closed form decides
+        nraw = 0;
+      }
+      for (int i = 0; i < nraw; ++i) {
+        std::copy(q + 6 * i, q + 6 * i + 6, raw[i].q);
+        raw[i].flags = 0, raw[i].residual = 0.0;
+      }
+    }
+    if (near_) {
+      SolveOptions o;
+      o.limits = false, o.q_ref = opt.q_ref;
+      std::uint8_t f[kMaxBranches];
+      const int k = std::min(near_->solve(T, q, kMaxBranches, o, f), kMaxBranches);
+      for (int i = 0; i < k; ++i, ++nraw) {
+        std::copy(q + 6 * i, q + 6 * i + 6, raw[nraw].q);
+        raw[nraw].flags = f[i], raw[nraw].residual = 0.0;
+      }
     }
   } else {
     nraw = (class_.family == Family::SphericalWrist) ? solve_spherical(T, opt.q_ref, raw)

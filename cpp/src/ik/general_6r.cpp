@@ -289,9 +289,9 @@ namespace {
 /// θ3' with det M(θ3') = 0 from the determinant: det M(θ) = det M(x3) / (1 + x3²)^12 and det M(x3)
 /// has the factor (1 + x3²)^4 (Raghavan–Roth), so det M(θ) is a trigonometric polynomial of degree
 /// 8, interpolated exactly from 17 equispaced values and solved on the circle (no half-angle
-/// singularity at θ3' = π). Returns −1 where the polynomial cannot tell its roots apart (|det|
+/// singularity at θ3' = π). `unresolved`: the polynomial cannot tell its roots apart somewhere (|det|
 /// within its rounding of zero over an interval, as in root clusters): the eigenvalues decide.
-int determinant_roots(const Coeffs* C, double* th, bool* dbl) {
+int determinant_roots(const Coeffs* C, double* th, bool* dbl, bool* unresolved) {
   static const auto grid = [] {
     std::array<double, 2 * kDetSamples> g{};
     for (int j = 0; j < kDetSamples; ++j)
@@ -309,9 +309,7 @@ int determinant_roots(const Coeffs* C, double* th, bool* dbl) {
     }
     a[k] = (k == 0 ? 1.0 : 2.0) * sa / kDetSamples, b[k] = 2.0 * sb / kDetSamples;
   }
-  bool unresolved = false;
-  const int n = poly::trig_real_roots(a, b, 8, th, 1e-6, dbl, &unresolved);
-  return unresolved ? -1 : n;
+  return poly::trig_real_roots(a, b, 8, th, 1e-6, dbl, unresolved);
 }
 
 /// θ3' with det M(θ3') = 0 from the eigenvalues: M(x3) (1 + x3²) = M0 + x3 M1 + x3² M2 in the
@@ -388,11 +386,27 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
   int nroots = 0;
   double roots[24];
   Eigen::Matrix<double, 12, 24> nulls;
+  double th_det[24];  // the determinant's roots, for when the eigenvalue iteration fails
+  bool dbl_det[24] = {};
+  int nth_det = -1;
   for (bool eigen = method_ == General6RMethod::Eigenvalues;; eigen = true) {
     double th[24];
     bool dbl[24] = {};
-    const int nth = eigen ? eigenvalue_roots(C, th) : determinant_roots(C, th, dbl);
-    if (nth < 0) continue;
+    int nth;
+    if (!eigen) {
+      bool unresolved = false;
+      nth = nth_det = determinant_roots(C, th_det, dbl_det, &unresolved);
+      if (unresolved) continue;
+      std::copy(th_det, th_det + nth, th), std::copy(dbl_det, dbl_det + nth, dbl);
+    } else {
+      try {
+        nth = eigenvalue_roots(C, th);
+      } catch (const std::runtime_error&) {
+        if (nth_det < 0) throw;
+        nth = nth_det;  // the fallback's iteration failed: the determinant's roots after all
+        std::copy(th_det, th_det + nth, th), std::copy(dbl_det, dbl_det + nth, dbl);
+      }
+    }
     nroots = 0;
     bool retry = false;
     for (int k = 0; k < nth && nroots < 24 && !retry; ++k) {
@@ -460,11 +474,15 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     const Eigen::Matrix<double, 8, 1> x12 = qr.solve(rhs14);
     q[0] = detail::atan2(x12[4], x12[5]);
     q[1] = detail::atan2(x12[6], x12[7]);
+    // fk(q) = F0 G7⁻¹ Rz(θ6) G7 with F0 = fk(q | θ6 = 0), and J_s(q) does not depend on θ6
     q[5] = 0.0;
     Eigen::Map<Eigen::Matrix<double, 6, 1>> qv(q);
-    const Mat4 R6 = G_[6] * lie::inverse_se3(chain_.fk(qv)) * T * lie::inverse_se3(G_[6]);  // Rz(θ6)
+    Mat4 F0;
+    const Jacobian J = chain_.jacobian_space(qv, F0);
+    const Mat4 R6 = G_[6] * lie::inverse_se3(F0) * T * lie::inverse_se3(G_[6]);  // Rz(θ6)
     q[5] = detail::atan2(R6(1, 0), R6(0, 0));
-    if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2)) continue;  // kept at 1e-10
+    const Mat4 F = F0 * lie::inverse_se3(G_[6]) * rz(std::cos(q[5]), std::sin(q[5])) * G_[6];
+    if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2, &J, &F)) continue;  // kept at 1e-10
     for (double& a : q) a = wrap_angle(a);
     bool dup = false;
     for (int s = 0; s < count && !dup; ++s) {

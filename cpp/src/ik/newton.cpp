@@ -9,7 +9,7 @@
 namespace screwkit::detail {
 
 bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, double scale, int iterations,
-                  double give_up) {
+                  double give_up, const Jacobian* J0, const Mat4* F0) {
   Eigen::Map<Eigen::Matrix<double, 6, 1>> qv(q);
   const Mat3 RT = T.topLeftCorner<3, 3>();
   const Vec3 pT = T.topRightCorner<3, 1>();
@@ -17,7 +17,7 @@ bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, doubl
   double best_err = 1e300;
   for (int it = 0; it < iterations; ++it) {
     Mat4 F;
-    const Jacobian J = chain.jacobian_space(qv, F);
+    const Jacobian J = (it == 0 && J0 && F0) ? (F = *F0, *J0) : chain.jacobian_space(qv, F);
     const Vec3 dp = pT - F.topRightCorner<3, 1>();
     const Vec3 dw = lie::vee3(RT * F.topLeftCorner<3, 3>().transpose());  // ≈ rotation error (small)
     const double err = std::max(dp.norm() / scale, dw.norm());

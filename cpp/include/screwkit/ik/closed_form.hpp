@@ -56,9 +56,15 @@ class ClosedFormIK {
   /// Most 2π copies of one joint: a revolute range of this many turns or more (or a half-infinite
   /// one) gives one copy, in the turn next to a finite bound (none: the angle in (−π, π]).
   static constexpr int kMaxCopies = 16;
+  /// A 6R chain without a family to `tol` but with one to this tolerance (e.g. a calibrated arm,
+  /// wrist axes missing each other by 1e-4 of the reach) is also solved by that family's closed
+  /// form on the chain itself, every branch Newton-polished on fk (20 steps).
+  static constexpr double kNearFamilyTol = 1e-2;
 
-  /// A 6R chain with no closed-form family is solved by the general 6R elimination (General6R);
-  /// throws std::invalid_argument naming the family when there is neither.
+  /// A 6R chain with no closed-form family is solved by the general 6R elimination (General6R),
+  /// and, near a family (kNearFamilyTol), also by that family's closed form: the union of both
+  /// (either may be unavailable: General6R refuses nearly degenerate geometry); throws
+  /// std::invalid_argument naming the family when there is none of these.
   explicit ClosedFormIK(const Chain& chain, double tol = 1e-9);
 
   const Chain& chain() const noexcept { return chain_; }
@@ -105,6 +111,7 @@ class ClosedFormIK {
   Classification class_;
   std::shared_ptr<const ClosedFormIK> reversed_;  // set when the family is the reversed chain's
   std::shared_ptr<const General6R> general_;      // set when there is no family (a general 6R)
+  std::shared_ptr<const ClosedFormIK> near_;       // no family, but one within kNearFamilyTol: its closed form
   int max_branches_ = 8;
   double scale_ = 1.0;  // lengths are divided by it internally
   double defect_ = 0.0;  // how far the geometry is from the family's (within the tolerance): then every branch is refined
