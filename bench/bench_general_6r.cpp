@@ -4,7 +4,8 @@
 //
 // Arms: Manocha–Canny (DH a = (0.3, 1, 0, 1.5, 0, 0), d = (0, 0, 0.2, 0, 0, 0), α = (π/2, 1, π/2, 1,
 // π/2, 1)); random arm k = 1…4: a, d uniform in [−1, 1), α uniform in [−π, π) from SplitMix64
-// (seed 20261213 + k, drawn a, α, d for joint 1, then joint 2, …). Poses of arm k: T = fk(q), q
+// (seed 20261213 + k, drawn a, α, d for joint 1, then joint 2, …); arm 5 likewise with a5 = 0 (axes
+// 5 and 6 intersect: IK-Geo's two_intersecting class). Poses of arm k: T = fk(q), q
 // uniform in [−π, π)^6 from SplitMix64 (seed 20261313 + k), a pool of 1024 (timing and accuracy).
 // Both methods of General6R are timed: the determinant (default) and the eigenvalues. Accuracy per
 // pose: max position error |p(fk(q)) − p(T)| (m) and rotation angle (rad) over the solutions, the
@@ -41,14 +42,15 @@ struct Arm {
 std::vector<Arm> arms() {
   std::vector<Arm> out;
   out.push_back(Arm{"Manocha–Canny", {0.3, 1, 0, 1.5, 0, 0}, {kPi / 2, 1, kPi / 2, 1, kPi / 2, 1}, {0, 0, 0.2, 0, 0, 0}});
-  for (int k = 1; k <= 4; ++k) {
-    Arm arm{"random " + std::to_string(k), {}, {}, {}};
+  for (int k = 1; k <= 5; ++k) {
+    Arm arm{k < 5 ? "random " + std::to_string(k) : "random 5, axes 5–6 intersect", {}, {}, {}};
     bench::SplitMix64 rng{kArmSeed + k};
     for (int j = 0; j < 6; ++j) {
       arm.a[j] = rng.uniform(-1, 1);
       arm.alpha[j] = rng.uniform(-kPi, kPi);
       arm.d[j] = rng.uniform(-1, 1);
     }
+    if (k == 5) arm.a[4] = 0.0;
     out.push_back(arm);
   }
   return out;

@@ -4,8 +4,10 @@ search), same arms and poses, one process, interleaved rounds (bench_harness).
 
 Arms and poses are those of bench_general_6r.cpp (SplitMix64, bit for bit): the Manocha–Canny arm
 (DH a = (0.3, 1, 0, 1.5, 0, 0), d = (0, 0, 0.2, 0, 0, 0), α = (π/2, 1, π/2, 1, π/2, 1)) and random
-general 6R arms k = 1…4 (DH a, d uniform in [−1, 1), α in [−π, π), seed 20261213 + k); the poses of
-arm r are fk(q), q uniform in [−π, π)^6 (seed 20261313 + r), the first --poses of the C++ pool.
+general 6R arms k = 1…4 (DH a, d uniform in [−1, 1), α in [−π, π), seed 20261213 + k) and arm 5
+likewise with a5 = 0 (axes 5 and 6 intersect: IK-Geo's two_intersecting, a 1D search, applies);
+the poses of arm r are fk(q), q uniform in [−π, π)^6 (seed 20261313 + r), the first --poses of
+the C++ pool.
 IK-Geo gets the axes H and offsets P of the same chain (P between points on consecutive axes) and
 the rotation R R_homeᵀ transposed, as it expects; its forward kinematics is checked against ours.
 Accuracy: a solution is exact when fk(q) matches T to 1e-9 (max |ΔT|); "found" counts poses whose
@@ -37,19 +39,27 @@ ARM_SEED, POSE_SEED = 20261213, 20261313
 
 def arms(n_random):
     out = [("Manocha–Canny", [0.3, 1, 0, 1.5, 0, 0], [np.pi / 2, 1, np.pi / 2, 1, np.pi / 2, 1], [0, 0, 0.2, 0, 0, 0])]
-    for k in range(1, n_random + 1):
+    for k in range(1, n_random + 2):
         u = splitmix64_uniform(ARM_SEED + k, 18, 0.0, 1.0).reshape(6, 3)  # per joint: a, alpha, d
-        out.append((f"random {k}", 2 * u[:, 0] - 1, np.pi * (2 * u[:, 1] - 1), 2 * u[:, 2] - 1))
+        a = 2 * u[:, 0] - 1
+        if k == n_random + 1:
+            a[4] = 0.0
+        out.append((f"random {k}" if k <= n_random else f"random {k}, axes 5–6 intersect", a, np.pi * (2 * u[:, 1] - 1),
+                    2 * u[:, 2] - 1))
     return out
 
 
-def ik_geo_robot(chain):
+def ik_geo_robot(chain, kind="gen_six_dof"):
     S = chain.screws(np.zeros(6))
     W, V = S[:, :3], S[:, 3:]
     r = np.cross(W, V)  # the point of each axis nearest the origin
+    if kind == "two_intersecting":  # axes 5 and 6 through their intersection point (p56 = 0)
+        A = np.stack([W[4], -W[5]], axis=1)
+        t = np.linalg.lstsq(A, r[5] - r[4], rcond=None)[0]
+        r[4] = r[5] = r[4] + t[0] * W[4]
     M = chain.fk(np.zeros(6))
     P = np.vstack([r[0], np.diff(r, axis=0), M[:3, 3] - r[5]])
-    return ik_geo.Robot.gen_six_dof(W.tolist(), P.tolist()), M[:3, :3]
+    return getattr(ik_geo.Robot, kind)(W.tolist(), P.tolist()), M[:3, :3]
 
 
 def accuracy(chain, Q, T, sols):
@@ -90,14 +100,15 @@ def main():
         res["screwkit Python batch (1 thread)"] = accuracy(chain, Q, T, [S[idx == k] for k in range(len(T))])
         ops.append(Op(name, "screwkit Python batch (1 thread)",
                       lambda c=chain, Ts=T: ik.solve_batch(c, Ts, num_threads=1, limits=False), len(T)))
-        if ik_geo is not None:
-            g, R_home = ik_geo_robot(chain)
+        kinds = ["gen_six_dof"] + (["two_intersecting"] if "intersect" in name else [])
+        for kind in kinds if ik_geo is not None else []:
+            g, R_home = ik_geo_robot(chain, kind)
             Rg, pg = g.forward_kinematics(Q[0].tolist())
             fk_check = max(np.abs(np.asarray(Rg).T - T[0][:3, :3] @ R_home.T).max(), np.abs(np.asarray(pg) - T[0][:3, 3]).max())
             assert fk_check < 1e-12, f"IK-Geo's model of {name} differs: {fk_check}"
             gin = [((t[:3, :3] @ R_home.T).T.tolist(), t[:3, 3].tolist()) for t in T]
-            res["IK-Geo gen_six_dof"] = accuracy(chain, Q, T, [[q for q, _ in g.get_ik(R, p)] for R, p in gin])
-            ops.append(Op(name, "IK-Geo gen_six_dof", lambda f=g.get_ik, n=cycler(gin): f(*n())))
+            res[f"IK-Geo {kind}"] = accuracy(chain, Q, T, [[q for q, _ in g.get_ik(R, p)] for R, p in gin])
+            ops.append(Op(name, f"IK-Geo {kind}", lambda f=g.get_ik, n=cycler(gin): f(*n())))
         rows.append((name, res))
     run_interleaved(ops, args.rounds, args.batch_ms)
     times = {(op.row, op.lib): op.results for op in ops}
@@ -116,11 +127,14 @@ def main():
             print(f"| {name} | {lib} | {fmt_stat(times[(name, lib)])} | {r['returned']:.2f} | {r['exact']:.2f} | "
                   f"{r['found']:.3f} | {r['worst']:.1e} |")
     if ik_geo is not None:
-        ratios = [stat(times[(n, 'IK-Geo gen_six_dof')])[0] / stat(times[(n, 'screwkit Python')])[0] for n, _ in rows]
-        print(f"\nSpeed-up (IK-Geo median / screwkit Python single-call median): {min(ratios):.0f}–{max(ratios):.0f}×")
-        if cxx:
-            ratios = [stat(times[(n, 'IK-Geo gen_six_dof')])[0] / cxx[n]["median_us"] for n, _ in rows if n in cxx]
-            print(f"Speed-up (IK-Geo median / screwkit C++ median): {min(ratios):.0f}–{max(ratios):.0f}×")
+        for kind in ("gen_six_dof", "two_intersecting"):
+            names = [n for n, _ in rows if (n, f"IK-Geo {kind}") in times]
+            ratios = [stat(times[(n, f'IK-Geo {kind}')])[0] / stat(times[(n, 'screwkit Python')])[0] for n in names]
+            line = f"\nSpeed-up, IK-Geo {kind} median / screwkit median: Python single call {min(ratios):.0f}–{max(ratios):.0f}×"
+            if cxx:
+                ratios = [stat(times[(n, f'IK-Geo {kind}')])[0] / cxx[n]["median_us"] for n in names if n in cxx]
+                line += f", C++ {min(ratios):.0f}–{max(ratios):.0f}×"
+            print(line + f" ({len(names)} arm{'s' if len(names) > 1 else ''})")
 
 
 if __name__ == "__main__":
