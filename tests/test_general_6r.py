@@ -304,3 +304,18 @@ def test_arms_near_a_closed_form_family():
                 hits += found(sols, q)
                 total += 1
         assert hits >= 0.98 * total, (eps, hits, total)
+
+
+def test_units_do_not_matter():
+    """The same random arms in km, m and mm (found in review: the 14 quantities mix lengths to the
+    first, second and third powers; unscaled, an arm in mm lost solutions): the same angles."""
+    rng = np.random.default_rng(15)
+    for _ in range(20):
+        a, alpha, d = random_arm(rng)
+        q = rng.uniform(-np.pi, np.pi, 6)
+        ref = ik.General6R(dh_chain(a, alpha, d)).solve(dh_chain(a, alpha, d).fk(q))
+        for s in (1e-3, 1e3):
+            chain = dh_chain(s * a, alpha, s * d)
+            for method in ("determinant", "eigenvalues"):
+                sols = ik.General6R(chain, method=method).solve(chain.fk(q))
+                assert _same_set(sols, ref, 1e-9), (s, method)

@@ -282,3 +282,32 @@ def test_trig_real_roots_double_roots_and_bad_input():
         poly.trig_real_roots([1.0, np.nan], [0.0])
     with pytest.raises(ValueError):
         poly.trig_real_roots(np.ones(18), np.ones(17))
+
+
+def test_trig_real_roots_edge_cases():
+    """Found in review: huge coefficients (the error bound overflowed and the search never ended),
+    roots reported twice at grid points, a root at exactly 2 pi, more than 2n roots from rounding."""
+    for big in (1e300, 3e303):
+        a = np.zeros(9)
+        a[8] = big
+        got = poly.trig_real_roots(a, np.zeros(8))  # cos 8 theta: 16 roots
+        assert len(got.roots) == 16
+    got = poly.trig_real_roots([0.0, 1e308, 1e308], [0.0, 0.0])  # cos t + cos 2t
+    assert len(got.roots) == 3
+    got = poly.trig_real_roots([1.0, 1.0], [0.0])  # 1 + cos t: a double root at pi, once
+    assert len(got.roots) == 1 and got.double_root[0] and abs(got.roots[0] - np.pi) < 1e-7
+    a, b = [0.263667005989078, -0.2636670059890779], [0.42482903614601897]
+    got = poly.trig_real_roots(a, b)
+    assert np.all((got.roots >= 0) & (got.roots < 2 * np.pi)) and len(got.roots) == 2
+    # a cluster of four 3e-4 apart next to separated roots: never more than 2n, the separated kept
+    r = np.array([1, 1.0003, 1.0006, 1.0009, 3, 5])
+    a, b = _trig_coefficients(lambda t: np.prod([np.sin((t - ri) / 2) for ri in r], axis=0), 3)
+    got = poly.trig_real_roots(a, b)
+    assert len(got.roots) <= 6 and _circle_distance(got.roots[:, None], [3, 5]).min(axis=0).max() < 1e-9
+    # imag_tol: a complex pair 1.4e-4 off the axis is a double root for imag_tol = 1e-3, none for 1e-6
+    a, b = [1 + 1e-8, -np.cos(1.0)], [-np.sin(1.0)]
+    assert len(poly.trig_real_roots(a, b, imag_tol=1e-3).roots) == 1
+    assert len(poly.trig_real_roots(a, b, imag_tol=1e-6).roots) == 0
+    assert poly.trig_real_roots([0.0, 0.0], [0.0]).unresolved  # p = 0: every theta
+    with pytest.raises(ValueError, match="imag_tol"):
+        poly.trig_real_roots([1.0, 1.0], [0.0], imag_tol=-1.0)

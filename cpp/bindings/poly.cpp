@@ -45,6 +45,8 @@ void bind_poly(py::module_& m) {
         if (n < 1 || n > 16 || a.shape(0) != n + 1)
           throw py::value_error("trig_real_roots: a must have n + 1 and b n entries (the cos and sin coefficients), 1 <= n <= 16; got " +
                                 std::to_string(a.shape(0)) + " and " + std::to_string(b.shape(0)));
+        if (!(imag_tol >= 0.0) || !std::isfinite(imag_tol))
+          throw py::value_error("trig_real_roots: imag_tol must be a finite number >= 0");
         double bb[17] = {0.0}, roots[32];
         bool dbl[32];
         std::copy(b.data(), b.data() + n, bb + 1);

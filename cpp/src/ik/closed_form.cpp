@@ -1069,7 +1069,8 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       const int k = std::min(near_->solve(T, q, kMaxBranches, o, f), kMaxBranches);
       for (int i = 0; i < k; ++i, ++nraw) {
         std::copy(q + 6 * i, q + 6 * i + 6, raw[nraw].q);
-        raw[nraw].flags = f[i], raw[nraw].residual = 0.0;
+        // (polished already; "loose": a copy within 1e-5, as at a nearly singular wrist, is one)
+        raw[nraw].flags = f[i], raw[nraw].residual = 1.0;
       }
     }
   } else {

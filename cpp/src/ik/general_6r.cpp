@@ -97,6 +97,9 @@ General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain)
   double reach = 0.0;
   for (int i = 1; i < 7; ++i) reach += G_[i].block<3, 1>(0, 3).norm();
   scale_ = std::max(reach, 1e-9);
+  // the elimination works on the arm scaled to unit reach (its 14 quantities mix lengths to the
+  // first, second and third powers: in other units M would be nearly singular at every θ)
+  for (Mat4& G : G_) G.topRightCorner<3, 1>() /= scale_;
   // fixed offsets (irrational multiples of π): solutions at θ' = π, where a half-angle tangent is
   // infinite, are then unlikely
   offset_[0] = 0.5 * (std::sqrt(5.0) - 1.0), offset_[1] = std::sqrt(2.0) - 1.0, offset_[2] = 0.5 * std::sqrt(3.0) - 0.2;
@@ -309,7 +312,8 @@ int determinant_roots(const Coeffs* C, double* th, bool* dbl, bool* unresolved) 
     }
     a[k] = (k == 0 ? 1.0 : 2.0) * sa / kDetSamples, b[k] = 2.0 * sb / kDetSamples;
   }
-  return poly::trig_real_roots(a, b, 8, th, 1e-6, dbl, unresolved);
+  // the samples are LU determinants: relative errors up to ~1e-13 of the largest (measured)
+  return poly::trig_real_roots(a, b, 8, th, 1e-6, dbl, unresolved, 1e-12);
 }
 
 /// θ3' with det M(θ3') = 0 from the eigenvalues: M(x3) (1 + x3²) = M0 + x3 M1 + x3² M2 in the
@@ -346,7 +350,9 @@ int eigenvalue_roots(const Coeffs* C, double* th) {
 
 int General6R::solve(const Mat4& T, double* out, int capacity) const {
   // right side G3⁻¹ Rz(−θ2) G2⁻¹ Rz(−θ1) G1⁻¹ T G7⁻¹ on the 16-point (θ1, θ2) grid, fitted in X12, 1
-  const Mat4 Tp = lie::inverse_se3(G_[0]) * T * lie::inverse_se3(G_[6]);
+  Mat4 Ts = T;  // in units of the reach
+  Ts.topRightCorner<3, 1>() /= scale_;
+  const Mat4 Tp = lie::inverse_se3(G_[0]) * Ts * lie::inverse_se3(G_[6]);
   const Mat4 G2i = lie::inverse_se3(G_[1]), G3i = lie::inverse_se3(G_[2]);
   Eigen::Matrix<double, 16, 14> Y;
   for (int a = 0; a < 4; ++a) {
@@ -481,7 +487,9 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     const Jacobian J = chain_.jacobian_space(qv, F0);
     const Mat4 R6 = G_[6] * lie::inverse_se3(F0) * T * lie::inverse_se3(G_[6]);  // Rz(θ6)
     q[5] = detail::atan2(R6(1, 0), R6(0, 0));
-    const Mat4 F = F0 * lie::inverse_se3(G_[6]) * rz(std::cos(q[5]), std::sin(q[5])) * G_[6];
+    Mat4 E6 = lie::inverse_se3(G_[6]) * rz(std::cos(q[5]), std::sin(q[5])) * G_[6];
+    E6.topRightCorner<3, 1>() *= scale_;  // back in the chain's units
+    const Mat4 F = F0 * E6;
     if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2, &J, &F)) continue;  // kept at 1e-10
     for (double& a : q) a = wrap_angle(a);
     bool dup = false;

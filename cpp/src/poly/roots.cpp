@@ -199,18 +199,37 @@ namespace {
 
 /// Root isolation of a trigonometric polynomial on grid intervals (see trig_real_roots).
 struct TrigRoots {
+  static constexpr int kCap = 64;  // raw roots kept before the clean-up (> 2n: rounding can add some)
   const double *a, *b;
   int n;
   double B4, floor, imag_tol;
-  double* roots;
-  bool* dbl;
+  double roots[kCap] = {};
+  bool dbl[kCap] = {};
   int count = 0;
   bool unresolved = false;  // an ambiguity left at the resolution limit
 
   void add(double t, bool is_double) noexcept {
-    if (count == 2 * n) return;
-    if (dbl) dbl[count] = is_double;
+    if (count == kCap) {
+      unresolved = true;
+      return;
+    }
+    dbl[count] = is_double;
     roots[count++] = t;
+  }
+
+  /// The extremum near t in [lo, hi] (Newton on p′ from t) when p touches zero there, dips through
+  /// it (`cross`: a double root split by rounding), or turns back within what a complex pair θ ± iη
+  /// (η ≤ imag_tol) gives: one (double) root.
+  void touch(double t, double lo, double hi, bool cross_allowed, int side_sign) noexcept {
+    auto sgn = [](double v) { return (v > 0.0) - (v < 0.0); };
+    double v[3], vlo[3];
+    trig_eval(a, b, n, lo, vlo);
+    const double te = trig_newton(a, b, n, 1, t, lo, hi, vlo[1], v);
+    trig_eval(a, b, n, te, v);
+    const bool same = sgn(v[0]) == side_sign;
+    if ((cross_allowed && !same) || v[0] == 0.0 ||
+        (same && sgn(v[2]) == sgn(v[0]) && std::abs(v[0]) <= 0.5 * std::abs(v[2]) * imag_tol * imag_tol))
+      add(te, true);
   }
 
   /// The roots in (t0, t0 + h] from p, p′ at the ends.
@@ -222,6 +241,8 @@ struct TrigRoots {
     const double c[4] = {p0, h * d0, 3.0 * (p1 - p0) - h * (2.0 * d0 + d1), 2.0 * (p0 - p1) + h * (d0 + d1)};
     auto H = [&](double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; };
     auto dH = [&](double s) { return (3.0 * c[3] * s + 2.0 * c[2]) * s + c[1]; };
+    auto d2H = [&](double s) { return 6.0 * c[3] * s + 2.0 * c[2]; };
+    const double eta2 = imag_tol * imag_tol;
     if (sgn(p0) * sgn(p1) > 0 && std::min(std::abs(p0), std::abs(p1)) > E && sgn(d0) * sgn(d1) > 0) {
       // the common case: H monotonic (H′ keeps its sign: at the ends and at its vertex), no root
       const double sv = c[3] != 0.0 ? -c[2] / (3.0 * c[3]) : -1.0;
@@ -240,6 +261,7 @@ struct TrigRoots {
     // flat end without crossing, or crosses with slope within 2E1: then halve the interval (E
     // shrinks 16-fold)
     double sr[3];
+    bool flat[4] = {false, false, false, false};
     bool ambiguous = false;
     for (int k = 1; k + 1 < nb; ++k) ambiguous = ambiguous || std::abs(f[k]) <= 2.0 * E;
     for (int k = 0; k + 1 < nb; ++k) {
@@ -247,6 +269,7 @@ struct TrigRoots {
       // within 2E1 (p may turn there); one with a sign change has one unless H crosses that slowly
       sr[k] = sgn(f[k]) * sgn(f[k + 1]) < 0 ? cubic_root(c, s[k], s[k + 1], f[k]) : -1.0;
       auto flat_end = [&](int e) { return std::abs(f[e]) <= E && std::abs(dH(s[e])) <= 2.0 * E1 * h; };
+      if (sr[k] < 0.0) flat[k] = flat[k] || flat_end(k), flat[k + 1] = flat[k + 1] || flat_end(k + 1);
       ambiguous = ambiguous || (sr[k] < 0.0 ? flat_end(k) || flat_end(k + 1) : std::abs(dH(sr[k])) <= 2.0 * E1 * h);
     }
     if (ambiguous && can_split) {
@@ -258,19 +281,17 @@ struct TrigRoots {
     }
     unresolved = unresolved || ambiguous;
     for (int k = 0; k + 1 < nb; ++k) {
-      if (k > 0 && std::abs(f[k]) <= 2.0 * E) {
-        // a near-touching extremum (at the resolution limit): located on p′, p there exact; a
-        // touch of zero or a dip through it, or a turn back within what a complex pair θ ± iη
-        // (η ≤ imag_tol) gives, is one root
-        double v[3], vlo[3];
-        const double lo = t0 + s[k - 1] * h, hi = t0 + s[k + 1] * h;
-        trig_eval(a, b, n, lo, vlo);
-        const double te = trig_newton(a, b, n, 1, t0 + s[k] * h, lo, hi, vlo[1], v);
-        trig_eval(a, b, n, te, v);
-        const bool same = sgn(f[k - 1]) == sgn(v[0]) && sgn(f[k + 1]) == sgn(v[0]);
-        if (!same || (sgn(v[2]) == sgn(v[0]) && std::abs(v[0]) <= 0.5 * std::abs(v[2]) * imag_tol * imag_tol))
-          add(te, true);  // (a dip through zero within rounding: a double root split by it)
+      if (k > 0) {
+        const bool side = sgn(f[k - 1]) == sgn(f[k]) && sgn(f[k + 1]) == sgn(f[k]);
+        if (std::abs(f[k]) <= 2.0 * E)  // at the resolution limit: located on p′, p there exact
+          touch(t0 + s[k] * h, t0 + s[k - 1] * h, t0 + s[k + 1] * h, true, sgn(f[k - 1]));
+        else if (side && sgn(d2H(s[k])) == sgn(f[k]) && std::abs(f[k]) <= 0.5 * std::abs(d2H(s[k])) / (h * h) * eta2)
+          touch(t0 + s[k] * h, t0 + s[k - 1] * h, t0 + s[k + 1] * h, false, sgn(f[k]));  // a near-double root
+      } else if (flat[0] && !can_split) {  // a flat grid end at the resolution limit
+        touch(t0, t0, t0 + s[1] * h, false, sgn(f[0]) != 0 ? sgn(f[0]) : sgn(f[1]));
       }
+      if (k + 2 == nb && flat[k + 1] && !can_split)
+        touch(t0 + h, t0 + s[k] * h, t0 + h, false, sgn(f[k + 1]) != 0 ? sgn(f[k + 1]) : sgn(f[k]));
       if (sr[k] < 0.0) continue;
       double v[3];  // one root in the piece: Newton on p from H's
       add(trig_newton(a, b, n, 0, t0 + sr[k] * h, t0 + s[k] * h, t0 + s[k + 1] * h, f[k], v), false);
@@ -281,10 +302,19 @@ struct TrigRoots {
 
 }  // namespace
 
-int trig_real_roots(const double* a, const double* b, int n, double* roots, double imag_tol, bool* double_root,
-                    bool* unresolved) noexcept {
+int trig_real_roots(const double* a_in, const double* b_in, int n, double* roots, double imag_tol, bool* double_root,
+                    bool* unresolved, double rounding) noexcept {
   if (unresolved) *unresolved = false;
   if (n < 1 || n > 16) return 0;
+  // coefficients scaled to a largest of 1 (no overflow in the bounds below)
+  double scale = std::abs(a_in[0]);
+  for (int k = 1; k <= n; ++k) scale = std::max({scale, std::abs(a_in[k]), std::abs(b_in[k])});
+  if (!(scale > 0.0) || !std::isfinite(scale)) {  // zero (every θ a root) or not finite
+    if (unresolved) *unresolved = true;
+    return 0;
+  }
+  double a[17], b[17] = {0.0};
+  for (int k = 0; k <= n; ++k) a[k] = a_in[k] / scale, b[k] = k > 0 ? b_in[k] / scale : 0.0;
   const TrigTable& tab = trig_table();
   constexpr int N = kTrigGrid;
   double p[N + 1], d[N + 1];
@@ -299,15 +329,50 @@ int trig_real_roots(const double* a, const double* b, int n, double* roots, doub
     size += std::abs(ak) + std::abs(bk);
     B4 += double(k) * k * k * k * (std::abs(ak) + std::abs(bk));
   }
-  if (!(size > 0.0) || !std::isfinite(size)) return 0;
   p[N] = p[0], d[N] = d[0];
-  TrigRoots r{a, b, n, B4, 1e-14 * size, imag_tol, roots, double_root};
+  TrigRoots r{a, b, n, B4, rounding * size, imag_tol};
   if (p[0] == 0.0) r.add(0.0, d[0] == 0.0);
   const double h = 2.0 * M_PI / N;
   for (int j = 0; j < N; ++j) r.interval(j * h, h, p[j], p[j + 1], d[j], d[j + 1]);
-  if (r.count > 0 && p[0] == 0.0 && roots[r.count - 1] >= 2.0 * M_PI) --r.count;  // θ = 2π is θ = 0
-  if (unresolved) *unresolved = r.unresolved;
-  return r.count;
+  // clean-up: into [0, 2π), ascending, one root where a grid point or the interval logic reported
+  // it twice (within 1e-12, or 1e-8 for a double one), and at most 2n: beyond that (rounding in a
+  // cluster) the closest neighbours merge, and the result is flagged unresolved
+  int m = r.count;
+  int idx[TrigRoots::kCap];
+  for (int i = 0; i < m; ++i) {
+    if (r.roots[i] >= 2.0 * M_PI) r.roots[i] -= 2.0 * M_PI;
+    if (r.roots[i] < 0.0) r.roots[i] = 0.0;
+    idx[i] = i;
+  }
+  std::sort(idx, idx + m, [&](int x, int y) { return r.roots[x] < r.roots[y]; });
+  double t[TrigRoots::kCap];
+  bool f[TrigRoots::kCap];
+  int k = 0;
+  for (int i = 0; i < m; ++i) {
+    const double x = r.roots[idx[i]];
+    const bool dx = r.dbl[idx[i]];
+    if (k > 0 && x - t[k - 1] <= ((dx || f[k - 1]) ? 1e-8 : 1e-12)) {
+      f[k - 1] = f[k - 1] || dx;
+      continue;
+    }
+    t[k] = x, f[k++] = dx;
+  }
+  if (k > 1 && t[0] + 2.0 * M_PI - t[k - 1] <= ((f[0] || f[k - 1]) ? 1e-8 : 1e-12)) f[0] = f[0] || f[k - 1], --k;
+  bool over = false;
+  while (k > 2 * n) {  // merge the closest adjacent pair
+    int best = 0;
+    for (int i = 1; i + 1 < k; ++i)
+      if (t[i + 1] - t[i] < t[best + 1] - t[best]) best = i;
+    t[best] = 0.5 * (t[best] + t[best + 1]), f[best] = true;
+    for (int i = best + 1; i + 1 < k; ++i) t[i] = t[i + 1], f[i] = f[i + 1];
+    --k, over = true;
+  }
+  for (int i = 0; i < k; ++i) {
+    roots[i] = t[i];
+    if (double_root) double_root[i] = f[i];
+  }
+  if (unresolved) *unresolved = r.unresolved || over;
+  return k;
 }
 
 }  // namespace screwkit::poly

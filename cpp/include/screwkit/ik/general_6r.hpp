@@ -50,11 +50,11 @@ class General6R {
 
  private:
   Chain chain_;
-  Mat4 G_[7];
+  Mat4 G_[7];                           // translations in units of scale_
   double offset_[3];                    // θ3, θ4, θ5 = half-angle variable + offset
   Eigen::Matrix<double, 14, 27> left_;  // (1, c3', s3') ⊗ X45' coefficients of the 14 left quantities
   Eigen::Matrix<double, 14, 27> leftK_;  // the same in the monomials of the half-angle tangents x4, x5
-  double scale_;                        // reach (position unit of the tolerance)
+  double scale_;                        // the reach: the length unit inside, and of the tolerance
   General6RMethod method_;
 };
 

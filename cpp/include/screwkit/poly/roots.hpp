@@ -22,13 +22,15 @@ int real_roots_quadratic(double a, double b, double c, double* roots, double rel
 /// unused), at most 2n, ascending. p and p′ are sampled on 128 points; on each interval p is within
 /// E = h⁴/384 · Σ k⁴ (|a_k| + |b_k|) of the cubic Hermite interpolant H, so H's extrema split it into
 /// pieces with one sign change each, whose roots are found by Newton (from H's root) to full
-/// precision. An extremum with |H| ≤ 2E is located on p; where p touches zero there, or turns back
-/// towards it as a complex pair θ ± iη with η ≤ imag_tol would, it is one root (a near-double root),
+/// precision. An extremum where p touches zero, or turns back towards it as a complex pair θ ± iη
+/// with η ≤ imag_tol would (located on p when |H| ≤ 2E there), is one root (a near-double root),
 /// flagged in `double_root` when given. Ambiguous intervals are halved (E shrinks 16-fold) down to
-/// the rounding level of the coefficients (1e-14 of their sum); `unresolved`, when given, is set if
-/// an ambiguity remains there (a root cluster or a flat stretch within rounding of zero: the roots
-/// reported there are then unreliable). Returns the count.
+/// the coefficients' rounding level (`rounding` times their sum; the coefficients are scaled to a
+/// largest of 1 first); `unresolved`, when given, is set if an ambiguity remains there (a root
+/// cluster or a flat stretch within rounding of zero: the roots reported there are unreliable), if
+/// rounding produced more than 2n sign changes (the closest are merged), or if p ≡ 0. Returns the
+/// count (≤ 2n, distinct, ascending in [0, 2π)).
 int trig_real_roots(const double* a, const double* b, int n, double* roots, double imag_tol = 1e-6,
-                    bool* double_root = nullptr, bool* unresolved = nullptr) noexcept;
+                    bool* double_root = nullptr, bool* unresolved = nullptr, double rounding = 1e-14) noexcept;
 
 }  // namespace screwkit::poly
