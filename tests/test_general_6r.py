@@ -167,7 +167,7 @@ def test_solution_count_equals_homotopy_on_the_same_equations():
     system end on singular sets where the tracker's endgame gives up; they are not counted.)"""
     rng = np.random.default_rng(7)
     checked = 0
-    for _ in range(6):
+    for _ in range(20):
         a, alpha, d = random_arm(rng)
         chain = dh_chain(a, alpha, d)
         for _ in range(2):
@@ -198,7 +198,7 @@ def test_solution_count_equals_homotopy_on_the_same_equations():
             got = {tuple(np.round(np.angle(np.exp(1j * np.array(r))), 6)) for r in real}
             assert len(got) == len(want), (len(got), len(want))
             checked += 1
-    assert checked == 12
+    assert checked == 40
 
 
 def test_closed_form_arms_go_through_the_closed_form_solver():
