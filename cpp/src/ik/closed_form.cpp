@@ -76,11 +76,12 @@ void joint2_invariants(const Axis& j2, const Vec3& r2, const Vec3* b, const Orbi
   }
 }
 
-/// Roots of e(u) = 0 for the variable type t.
-int solve_poly3(JointType t, const Poly3& e, Var* roots) noexcept {
+/// Roots of e(u) = 0 for the variable type t (a revolute one: |e0| beyond the reach of the cosine
+/// and sine terms by up to rel_tol of it taken as the double root).
+int solve_poly3(JointType t, const Poly3& e, Var* roots, double rel_tol) noexcept {
   double q[2], c[2] = {1.0, 1.0}, s[2] = {0.0, 0.0};
   const bool rev = t == JointType::Revolute;
-  const int n = rev ? solve_sin_cos(e.c[2], e.c[1], -e.c[0], q, c, s)
+  const int n = rev ? solve_sin_cos(e.c[2], e.c[1], -e.c[0], q, c, s, rel_tol)
                     : poly::real_roots_quadratic(e.c[0], e.c[1], e.c[2], q);
   const bool tangent = n == 1 && (rev || e.c[2] != 0.0);
   for (int k = 0; k < n; ++k) roots[k] = {q[k], c[k], s[k], tangent};
@@ -586,6 +587,7 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
     }
     oblique_wrist_ = class_.name.rfind("oblique", 0) == 0;
     defect_ = oblique_wrist_ ? dist : std::max({dist, std::abs(ax_[3].a.dot(ax_[4].a)), std::abs(ax_[4].a.dot(ax_[5].a))});
+    reach_tol_ = std::max(1e-9, 10.0 * defect_);
     // wrist frame W: z = a4, y = a5, and a6 = Ry(β) z (orthogonal wrist)
     const Vec3 z = ax_[3].a, y = (ax_[4].a - ax_[4].a.dot(z) * z).normalized(), x = y.cross(z);
     Mat3 W;
@@ -602,6 +604,7 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
     // when they only do so to the classification's tolerance
     intersect56_ = line_distance(ax_[4], ax_[5]) <= 1e-13;
     defect_ = std::max(n.cross(ax_[2].a).norm(), n.cross(ax_[3].a).norm());
+    reach_tol_ = std::max(1e-9, 10.0 * defect_);
     e_dir_[0] = perpendicular(n);
     if (intersect56_) {
       const double a5n = detail::atan2(a5.cross(n).norm(), a5.dot(n)), a56 = detail::atan2(a5.cross(a6).norm(), a5.dot(a6));
@@ -734,7 +737,7 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
   auto u_from_w = [&](const Var& w, int k, std::uint8_t flag) {  // f_k(u) = g_k(w)
     const Poly3 e{{f[k].c[0] - g[k].at(j1.type, w), f[k].c[1], f[k].c[2]}};
     Var r[2];
-    const int nr = solve_poly3(j3.type, e, r);
+    const int nr = solve_poly3(j3.type, e, r, reach_tol_);
     for (int i = 0; i < nr && npos < 4; ++i) us[npos] = r[i], ws[npos] = w, fl[npos++] = flag;
   };
   constexpr double tol = 1e-9;
@@ -745,7 +748,7 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
       if (std::abs(e.c[0]) <= 1e-7) u_from_w(ref_w, ku, kPositionSingular);
     } else {
       Var w[2];
-      const int nw = solve_poly3(j1.type, e, w);
+      const int nw = solve_poly3(j1.type, e, w, reach_tol_);
       for (int i = 0; i < nw; ++i) u_from_w(w[i], ku, 0);
     }
   } else {
@@ -761,11 +764,11 @@ int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) 
       const Poly3 e{{f[o].c[0] - g[o].c[0] + lam * (f[m].c[0] - g[m].c[0]), f[o].c[1] + lam * f[m].c[1],
                      f[o].c[2] + lam * f[m].c[2]}};
       Var u[2];
-      const int nu = solve_poly3(j3.type, e, u);
+      const int nu = solve_poly3(j3.type, e, u, reach_tol_);
       for (int i = 0; i < nu; ++i) {
         const Poly3 ew{{g[m].c[0] - f[m].at(j3.type, u[i]), g[m].c[1], g[m].c[2]}};
         Var w[2];
-        const int nw = solve_poly3(j1.type, ew, w);
+        const int nw = solve_poly3(j1.type, ew, w, reach_tol_);
         for (int k = 0; k < nw && npos < 4; ++k) us[npos] = u[i], ws[npos] = w[k], fl[npos++] = 0;
       }
     } else {
@@ -921,7 +924,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       if (std::abs(e.c[0]) > 1e-7) return 0;
       w1[0] = ref_w, n1 = 1, flag1 = kPositionSingular;
     } else {
-      n1 = solve_poly3(JointType::Revolute, e, w1);
+      n1 = solve_poly3(JointType::Revolute, e, w1, reach_tol_);
     }
     for (int a = 0; a < n1; ++a) {
       // q5 (subproblem 4 in haversine form, accurate near the wrist singularity): the angle γ between
@@ -961,7 +964,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
     double best = preferred, best_d = 1e300;
     for (double bound : {lo, hi}) {
       Var th[2];
-      const int k = solve_poly3(JointType::Revolute, Poly3{{rho2.c[0] - bound, rho2.c[1], rho2.c[2]}}, th);
+      const int k = solve_poly3(JointType::Revolute, Poly3{{rho2.c[0] - bound, rho2.c[1], rho2.c[2]}}, th, reach_tol_);
       for (int i = 0; i < k; ++i) {
         const double dd = std::abs(wrap_pi(th[i].q - preferred));
         if (dd < best_d) best_d = dd, best = th[i].q;
@@ -981,7 +984,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
       const Vec3 dp = target - j2.r - n.dot(target - j2.r) * n;
       const Poly3 e3{{d.dot(d) + o3.o1.dot(o3.o1) - dp.dot(dp), 2 * d.dot(o3.o1), 2 * d.dot(o3.o2)}};
       Var q3s[2];
-      const int n3 = solve_poly3(JointType::Revolute, e3, q3s);
+      const int n3 = solve_poly3(JointType::Revolute, e3, q3s, reach_tol_);
       for (int c = 0; c < n3; ++c) {
         const Vec3 x3 = o3.at(q3s[c]) - j2.r;
         const Vec3 xp = x3 - n.dot(x3) * n;

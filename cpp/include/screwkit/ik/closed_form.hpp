@@ -115,6 +115,7 @@ class ClosedFormIK {
   int max_branches_ = 8;
   double scale_ = 1.0;  // lengths are divided by it internally
   double defect_ = 0.0;  // how far the geometry is from the family's (within the tolerance): then every branch is refined
+  double reach_tol_ = 1e-9;  // a subproblem's |c| beyond its reach by this (relative) is its double root: 10 × defect_
   Axis ax_[6];
   Mat4 home_inv_;
   // spherical wrist
