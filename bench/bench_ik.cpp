@@ -34,9 +34,8 @@ using bench::do_not_optimize;
 using bench::kPool;
 using bench::make_batch;
 using bench::Op;
-using screwkit::Mat3;
+using bench::pose_error;
 using screwkit::Mat4;
-using screwkit::Vec3;
 
 constexpr double kPi = M_PI;
 
@@ -97,13 +96,6 @@ struct Accuracy {
   int max_solutions = 0, unreachable = 0;
 };
 
-// Position error (m) and rotation angle (rad) of pose A relative to pose B.
-void pose_error(const Mat4& A, const Mat4& B, double* pos, double* rot) {
-  *pos = (A.topRightCorner<3, 1>() - B.topRightCorner<3, 1>()).norm();
-  const Mat3 D = A.topLeftCorner<3, 3>().transpose() * B.topLeftCorner<3, 3>();
-  const Vec3 s(D(2, 1) - D(1, 2), D(0, 2) - D(2, 0), D(1, 0) - D(0, 1));
-  *rot = std::atan2(0.5 * s.norm(), 0.5 * (D.trace() - 1.0));
-}
 
 }  // namespace
 

@@ -113,4 +113,14 @@ struct SplitMix64 {
   }
 };
 
+// Position error (m) and rotation angle (rad) of pose A relative to pose B (the IK benchmarks'
+// accuracy columns).
+template <class Mat4>
+void pose_error(const Mat4& A, const Mat4& B, double* pos, double* rot) {
+  *pos = (A.template topRightCorner<3, 1>() - B.template topRightCorner<3, 1>()).norm();
+  const auto D = (A.template topLeftCorner<3, 3>().transpose() * B.template topLeftCorner<3, 3>()).eval();
+  const double sx = D(2, 1) - D(1, 2), sy = D(0, 2) - D(2, 0), sz = D(1, 0) - D(0, 1);
+  *rot = std::atan2(0.5 * std::sqrt(sx * sx + sy * sy + sz * sz), 0.5 * (D.trace() - 1.0));
+}
+
 }  // namespace bench
