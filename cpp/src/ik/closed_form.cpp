@@ -1050,7 +1050,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     return k;
   }
   Raw raw[2 * kMaxBranches];  // the three-parallel quartic may add near-duplicates near its singularity
-  int nraw = 0;
+  int nraw = 0, first_near = 2 * kMaxBranches;  // raw[first_near …] from the near family's closed form
   if (general_ || near_) {  // verified already (Newton-polished on fk to 1e-10)
     double q[6 * kMaxBranches];
     if (general_) {
@@ -1066,14 +1066,14 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       }
     }
     if (near_) {
+      first_near = nraw;
       SolveOptions o;
       o.limits = false, o.q_ref = opt.q_ref;
       std::uint8_t f[kMaxBranches];
       const int k = std::min(near_->solve(T, q, kMaxBranches, o, f), kMaxBranches);
       for (int i = 0; i < k; ++i, ++nraw) {
         std::copy(q + 6 * i, q + 6 * i + 6, raw[nraw].q);
-        // (polished already; "loose": a copy within 1e-5, as at a nearly singular wrist, is one)
-        raw[nraw].flags = f[i], raw[nraw].residual = 1.0;
+        raw[nraw].flags = f[i], raw[nraw].residual = 0.0;  // polished already
       }
     }
   } else {
@@ -1104,7 +1104,8 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     }
     // Closer solutions are one. A branch from a double (or clustered) root converges only linearly
     // under Newton (the Jacobian is singular there), so its copies are merged within 1e-5.
-    const bool loose = raw[i].residual >= 1.0;
+    // (and the near family's closed-form branches: copies within 1e-5, as at a nearly singular wrist)
+    const bool loose = raw[i].residual >= 1.0 || i >= first_near;
     bool dup = false;
     for (int k = 0; k < nkept && !dup; ++k) {
       const double tol = (loose || kept_loose[k]) ? 1e-5 : 1e-7;
