@@ -177,16 +177,23 @@ struct Reduced {
   int r0[6], r3[6], rS[6];    // pivot order of the rows (no rows are moved)
   double det;
 
+  /// Partial pivoting at step k: the row (in the order r[k…5]) with the largest |m[·][k]| moved to
+  /// position k of the order; the determinant's sign d flips with the swap.
+  template <int W>
+  static void pivot(const double (*m)[W], int* r, int k, double& d) {
+    int piv = k;
+    for (int i = k + 1; i < 6; ++i)
+      if (std::abs(m[r[i]][k]) > std::abs(m[r[piv]][k])) piv = i;
+    if (piv != k) std::swap(r[k], r[piv]), d = -d;
+  }
+
   /// Eliminates the first three columns; returns the pivots' product times the order's sign.
   static double eliminate3(double (&g)[6][9], int (&r)[6]) {
     double d = 1.0;
     for (int i = 0; i < 6; ++i) r[i] = i;
 #pragma GCC unroll 3
     for (int k = 0; k < 3; ++k) {
-      int piv = k;
-      for (int i = k + 1; i < 6; ++i)
-        if (std::abs(g[r[i]][k]) > std::abs(g[r[piv]][k])) piv = i;
-      if (piv != k) std::swap(r[k], r[piv]), d = -d;
+      pivot(g, r, k, d);
       const double* pk = g[r[k]];
       d *= pk[k];
       if (pk[k] == 0.0) continue;
@@ -215,10 +222,7 @@ struct Reduced {
     for (int i = 0; i < 6; ++i) rS[i] = i;
 #pragma GCC unroll 6
     for (int k = 0; k < 6; ++k) {
-      int piv = k;
-      for (int i = k + 1; i < 6; ++i)
-        if (std::abs(S[rS[i]][k]) > std::abs(S[rS[piv]][k])) piv = i;
-      if (piv != k) std::swap(rS[k], rS[piv]), d = -d;
+      pivot(S, rS, k, d);
       const double* pk = S[rS[k]];
       d *= pk[k];
       const double inv = pk[k] != 0.0 ? 1.0 / pk[k] : 0.0;
