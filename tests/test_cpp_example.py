@@ -62,7 +62,7 @@ def test_hot_paths_do_not_allocate_and_cpp_batch_ik_matches(build):
     res = subprocess.run([build(ROOT / "tests" / "cpp", "test_no_alloc")], capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "allocations 0" in res.stdout      # fk, Jacobians, accelerations, lie, closed-form IK
-    assert "batch mismatches 0" in res.stdout
+    assert "batch mismatches 0" in res.stdout  # and fk_cos_sin matches fk, J_s
 
 
 def test_internal_atan2_within_2_ulp_of_libm(build):

@@ -1,11 +1,14 @@
 // The hot paths (lie operations and every Chain query) must not touch the heap: count calls to
 // malloc (Eigen allocates with malloc, the standard library with operator new, which calls malloc
 // in glibc) while running them, and fail if any happened. glibc lets the program interpose malloc.
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <screwkit/ik/batch.hpp>
 #include <screwkit/screwkit.hpp>
+#include <stdexcept>
 #include <vector>
 
 extern "C" void* __libc_malloc(std::size_t);
@@ -60,6 +63,10 @@ int main() {
     const Mat4 T = lie::exp_se3(s);
     sink += lie::log_se3(T)[2] + lie::Ad(T)(4, 1) + lie::jac_left_se3_inv(s)(5, 0);
     sink += lie::qv_mul(lie::qv_from_matrix(T), lie::qv_from_matrix(T)).p[0];
+    double cq[6], sq[6];
+    for (int j = 0; j < 6; ++j) cq[j] = std::cos(q[j]), sq[j] = std::sin(q[j]);
+    Jacobian Jcs;
+    sink += puma.fk_cos_sin(cq, sq, &Jcs)(1, 3) + puma.fk_cos_sin(cq, sq)(2, 0) + Jcs(2, 5);
     const Mat4 Tp = puma.fk(q);
     sink += solver.solve(Tp, sols, 64) + solver.solve(Tp, sols, 64, with_ref) + sols[3];
   }
@@ -99,6 +106,21 @@ int main() {
     }
     mismatches += total != row || total != needed;
   }
+  // fk_cos_sin: fk and J_s from cos q, sin q (the same walk); revolute chains only
+  double cq[6], sq[6];
+  for (int j = 0; j < 6; ++j) cq[j] = std::cos(q[j]), sq[j] = std::sin(q[j]);
+  Jacobian Jcs;
+  Mat4 Fq;
+  const Jacobian Jq = puma.jacobian_space(q, Fq);
+  const double cs_err = std::max({(puma.fk_cos_sin(cq, sq, &Jcs) - Fq).cwiseAbs().maxCoeff(),
+                                  (puma.fk_cos_sin(cq, sq) - Fq).cwiseAbs().maxCoeff(), (Jcs - Jq).cwiseAbs().maxCoeff()});
+  bool threw = false;
+  try {
+    chain.fk_cos_sin(cq, sq);
+  } catch (const std::invalid_argument&) {
+    threw = true;
+  }
+  mismatches += cs_err > 1e-15 || !threw;
   std::printf("batch mismatches %d\n", mismatches);
   return (allocs == 0 && mismatches == 0) ? 0 : 1;
 }

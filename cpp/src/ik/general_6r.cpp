@@ -31,13 +31,22 @@ Mat4 rz(double c, double s) {
   return R;
 }
 
-/// l, p (third and fourth columns), p·p, p·l, p × l, (p·p) l − 2 (p·l) p.
-Vec14 quantities(const Mat4& M) {
-  const Vec3 l = M.block<3, 1>(0, 2), p = M.block<3, 1>(0, 3);
+using Cols34 = Eigen::Matrix<double, 4, 2>;  // the third and fourth columns of a pose: (l, 0), (p, 1)
+
+/// l, p, p·p, p·l, p × l, (p·p) l − 2 (p·l) p.
+Vec14 quantities(const Cols34& M) {
+  const Vec3 l = M.block<3, 1>(0, 0), p = M.block<3, 1>(0, 1);
   const double pp = p.dot(p), pl = p.dot(l);
   Vec14 q;
   q << l, p, pp, pl, p.cross(l), pp * l - 2.0 * pl * p;
   return q;
+}
+
+/// Rz(θ) X: rows 1 and 2 rotated.
+Cols34 rz_times(double c, double s, const Cols34& X) {
+  Cols34 Y = X;
+  Y.row(0) = c * X.row(0) - s * X.row(1), Y.row(1) = s * X.row(0) + c * X.row(1);
+  return Y;
 }
 
 /// (sa sb, sa cb, ca sb, ca cb, sa, ca, sb, cb, 1).
@@ -103,6 +112,12 @@ General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain)
   // fixed offsets (irrational multiples of π): solutions at θ' = π, where a half-angle tangent is
   // infinite, are then unlikely
   offset_[0] = 0.5 * (std::sqrt(5.0) - 1.0), offset_[1] = std::sqrt(2.0) - 1.0, offset_[2] = 0.5 * std::sqrt(3.0) - 0.2;
+  for (int i = 0; i < 3; ++i) offset_cos_[i] = std::cos(offset_[i]), offset_sin_[i] = std::sin(offset_[i]);
+  // Rz(θ) = I + sin θ K + (1 − cos θ) K², K = [e_z]×
+  Mat4 Kz = Mat4::Zero();
+  Kz(0, 1) = -1.0, Kz(1, 0) = 1.0;
+  E6s_ = lie::inverse_se3(G_[6]) * Kz * G_[6], E6c_ = lie::inverse_se3(G_[6]) * Kz * Kz * G_[6];
+  E6s_.topRightCorner<3, 1>() *= scale_, E6c_.topRightCorner<3, 1>() *= scale_;
   // left side: Rz(θ3) G4 Rz(θ4) G5 Rz(θ5) G6 on the 64-point grid of (θ3', θ4', θ5'), fitted in the
   // basis (1, c3', s3') ⊗ X45(θ4', θ5')
   Eigen::Matrix<double, 64, 27> B;
@@ -120,7 +135,8 @@ General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain)
         shifted(kGridC[a], kGridS[a], offset_[0], c3, s3);
         shifted(kGridC[b], kGridS[b], offset_[1], c4, s4);
         shifted(kGridC[e], kGridS[e], offset_[2], c5, s5);
-        Y.row(row) = quantities(rz(c3, s3) * G_[3] * rz(c4, s4) * G_[4] * rz(c5, s5) * G_[5]).transpose();
+        const Cols34 X = (rz(c3, s3) * G_[3] * rz(c4, s4) * G_[4] * rz(c5, s5) * G_[5]).rightCols<2>();
+        Y.row(row) = quantities(X).transpose();
       }
   left_ = (fit_operator(B) * Y).transpose();
   const Eigen::Matrix<double, 9, 9> K = half_angle_map();
@@ -165,50 +181,61 @@ Mat12 lift(const Coeffs& C) {
   return M;
 }
 
+/// The row orders of a Reduced (rows are never moved) and their permutations' sign.
+struct PivotOrder {
+  int r0[6] = {0, 1, 2, 3, 4, 5}, r3[6] = {0, 1, 2, 3, 4, 5}, rS[6] = {0, 1, 2, 3, 4, 5};
+  double sign = 1.0;
+};
+
 /// M(θ) = lift(C) reduced: with m = (u0, w, u3) (u0 = m0…2, w = m3…8, u3 = m9…11), the first six
 /// equations Ca u0 + [Cb Cc] w = 0 and the second six [Ca Cb] w + Cc u3 = 0 (C = [Ca Cb Cc], 6 × 3
-/// blocks). Partial-pivoting elimination of u0 from the first and of u3 from the second (the LU of
-/// M with columns ordered u0, u3, w, skipping its zero blocks) leaves 3 + 3 equations S w = 0, and
-/// det M = ± det U0 · det U3 · det S with one sign for all θ. Row-major arrays, full-width row
-/// operations (the eliminated columns are never read again).
+/// blocks). Elimination of u0 from the first and of u3 from the second (the LU of M with columns
+/// ordered u0, u3, w, skipping its zero blocks) leaves 3 + 3 equations S w = 0, and det M = ±
+/// det U0 · det U3 · det S with one sign for all θ. Threshold pivoting: the row in turn in a given
+/// order (the previous factorisation's, at a nearby θ) is the pivot unless another is more than
+/// twice as large (growth ≤ 3 per step instead of partial pivoting's 2, and pivot choices that
+/// are predictable: a third faster). Row-major arrays, full-width row operations right of the
+/// pivot column (the eliminated columns are never read again).
 struct Reduced {
   double g0[6][9], g3[6][9];  // [Ca | Cb Cc] and [Cc | Ca Cb]: pivot rows become [U | T]
   double S[6][6];             // the reduced equations: U above the diagonal, L's multipliers below
-  int r0[6], r3[6], rS[6];    // pivot order of the rows (no rows are moved)
+  PivotOrder order;
   double det;
 
-  /// Partial pivoting at step k: the row (in the order r[k…5]) with the largest |m[·][k]| moved to
-  /// position k of the order; the determinant's sign d flips with the swap.
+  /// Threshold pivoting at step k (see above); the order's sign flips with a swap.
   template <int W>
-  static void pivot(const double (*m)[W], int* r, int k, double& d) {
-    int piv = k;
-    for (int i = k + 1; i < 6; ++i)
+  static void pivot(const double (*m)[W], int* r, int k, double& sign) {
+    double big = 0.0;
+    for (int i = k + 1; i < 6; ++i) big = std::max(big, std::abs(m[r[i]][k]));
+    if (std::abs(m[r[k]][k]) >= 0.5 * big) return;
+    int piv = k + 1;
+    for (int i = k + 2; i < 6; ++i)
       if (std::abs(m[r[i]][k]) > std::abs(m[r[piv]][k])) piv = i;
-    if (piv != k) std::swap(r[k], r[piv]), d = -d;
+    std::swap(r[k], r[piv]), sign = -sign;
   }
 
-  /// Eliminates the first three columns; returns the pivots' product times the order's sign.
-  static double eliminate3(double (&g)[6][9], int (&r)[6]) {
+  /// Eliminates the first three columns; returns the pivots' product.
+  static double eliminate3(double (&g)[6][9], int (&r)[6], double& sign) {
     double d = 1.0;
-    for (int i = 0; i < 6; ++i) r[i] = i;
 #pragma GCC unroll 3
     for (int k = 0; k < 3; ++k) {
-      pivot(g, r, k, d);
-      const double* pk = g[r[k]];
+      pivot(g, r, k, sign);
+      double pk[9];  // a copy: the compiler then knows that the row updates leave it alone
+      for (int j = 0; j < 9; ++j) pk[j] = g[r[k]][j];
       d *= pk[k];
       if (pk[k] == 0.0) continue;
       const double inv = 1.0 / pk[k];
       for (int i = k + 1; i < 6; ++i) {
         double* gi = g[r[i]];
         const double f = gi[k] * inv;
-        for (int j = 0; j < 9; ++j) gi[j] -= f * pk[j];
+        for (int j = k + 1; j < 9; ++j) gi[j] -= f * pk[j];
       }
     }
     return d;
   }
 
-  /// C = C0 + c C1 + s C2 (row-major 6 × 9 coefficient blocks).
-  Reduced(const Coeffs* C, double c, double s) {
+  /// C = C0 + c C1 + s C2 (row-major 6 × 9 coefficient blocks), rows tried in the order `hint`.
+  Reduced(const Coeffs* C, double c, double s, const PivotOrder& hint = PivotOrder()) : order(hint) {
     const double *c0 = C[0].data(), *c1 = C[1].data(), *c2 = C[2].data();
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 9; ++j) {
@@ -216,14 +243,15 @@ struct Reduced {
         const int jj = j < 3 ? j + 6 : j - 3;
         g3[i][j] = c0[9 * i + jj] + c * c1[9 * i + jj] + s * c2[9 * i + jj];
       }
-    double d = eliminate3(g0, r0) * eliminate3(g3, r3);
+    const int *r0 = order.r0, *r3 = order.r3, *rS = order.rS;
+    double d = eliminate3(g0, order.r0, order.sign) * eliminate3(g3, order.r3, order.sign);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 6; ++j) S[i][j] = g0[r0[i + 3]][j + 3], S[i + 3][j] = g3[r3[i + 3]][j + 3];
-    for (int i = 0; i < 6; ++i) rS[i] = i;
 #pragma GCC unroll 6
     for (int k = 0; k < 6; ++k) {
-      pivot(S, rS, k, d);
-      const double* pk = S[rS[k]];
+      pivot(S, order.rS, k, order.sign);
+      double pk[6];
+      for (int j = 0; j < 6; ++j) pk[j] = S[rS[k]][j];
       d *= pk[k];
       const double inv = pk[k] != 0.0 ? 1.0 / pk[k] : 0.0;
       for (int i = k + 1; i < 6; ++i) {
@@ -233,7 +261,7 @@ struct Reduced {
         si[k] = f;
       }
     }
-    det = d;
+    det = order.sign * d;
   }
 
   /// m from S⁻¹ b (inverse iteration: the null vector when M is singular; a zero pivot taken as
@@ -241,12 +269,12 @@ struct Reduced {
   Vec12 null_vector(const double* b) const {
     double w[6];
     for (int k = 0; k < 6; ++k) {  // L y = P b
-      double t = b[rS[k]];
-      for (int j = 0; j < k; ++j) t -= S[rS[k]][j] * w[j];
+      double t = b[order.rS[k]];
+      for (int j = 0; j < k; ++j) t -= S[order.rS[k]][j] * w[j];
       w[k] = t;
     }
     for (int k = 5; k >= 0; --k) {
-      const double* sk = S[rS[k]];
+      const double* sk = S[order.rS[k]];
       for (int j = k + 1; j < 6; ++j) w[k] -= sk[j] * w[j];
       w[k] /= sk[k] != 0.0 ? sk[k] : 1e-30;
     }
@@ -254,7 +282,7 @@ struct Reduced {
     for (int j = 0; j < 6; ++j) m[3 + j] = w[j];
     for (int side = 0; side < 2; ++side) {
       const double(&g)[6][9] = side == 0 ? g0 : g3;
-      const int* r = side == 0 ? r0 : r3;
+      const int* r = side == 0 ? order.r0 : order.r3;
       double u[3];
       for (int k = 2; k >= 0; --k) {
         const double* gk = g[r[k]];
@@ -306,7 +334,11 @@ int determinant_roots(const Coeffs* C, double* th, bool* dbl, bool* unresolved) 
     return g;
   }();
   double v[kDetSamples];
-  for (int j = 0; j < kDetSamples; ++j) v[j] = Reduced(C, grid[j], grid[kDetSamples + j]).det;
+  PivotOrder order;  // each sample's row order is the next one's hint
+  for (int j = 0; j < kDetSamples; ++j) {
+    const Reduced R(C, grid[j], grid[kDetSamples + j], order);
+    v[j] = R.det, order = R.order;
+  }
   double a[9], b[9];
   for (int k = 0; k <= 8; ++k) {
     double sa = 0.0, sb = 0.0;
@@ -360,22 +392,28 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
   const Mat4 G2i = lie::inverse_se3(G_[1]), G3i = lie::inverse_se3(G_[2]);
   Eigen::Matrix<double, 16, 14> Y;
   for (int a = 0; a < 4; ++a) {
-    const Mat4 U = G2i * rz(kGridC[a], -kGridS[a]) * Tp;
-    for (int b = 0; b < 4; ++b) Y.row(4 * a + b) = quantities(G3i * rz(kGridC[b], -kGridS[b]) * U).transpose();
+    const Cols34 U = G2i * rz_times(kGridC[a], -kGridS[a], Tp.rightCols<2>());
+    for (int b = 0; b < 4; ++b) Y.row(4 * a + b) = quantities(G3i * rz_times(kGridC[b], -kGridS[b], U)).transpose();
   }
   const Eigen::Matrix<double, 14, 9> Q = right_fit().lazyProduct(Y).transpose();
   if (!Q.allFinite()) return 0;  // a pose so far away that p·p overflows: unreachable
-  Eigen::Matrix<double, 14, 9> A0 = left_.leftCols<9>();
-  A0.col(8) -= Q.col(8);
-  const Eigen::Matrix<double, 14, 9> A1 = left_.middleCols<9>(9), A2 = left_.rightCols<9>();
   const Eigen::HouseholderQR<Eigen::Matrix<double, 14, 8>> qr(Q.leftCols<8>());
-  Eigen::Matrix<double, 14, 6> Nt = Eigen::Matrix<double, 14, 6>::Zero();  // the last 6 columns of Q
-  Nt.bottomRows<6>().setIdentity();
-  Nt.applyOnTheLeft(qr.householderQ());
-  const Eigen::Matrix<double, 6, 14> N = Nt.transpose();  // N B = 0
+  // columns 5…14 of the QR's Q: the last 6 span the left null space (N B = 0); the LS solution's
+  // entries 5…8 (s1, c1, s2, c2) are P y with P = R22⁻¹ Q[:, 5…8]ᵀ (R⁻¹ is upper triangular)
+  Eigen::Matrix<double, 14, 10> Qc = Eigen::Matrix<double, 14, 10>::Zero();
+  Qc.bottomRows<10>().setIdentity();
+  Qc.applyOnTheLeft(qr.householderQ());
+  const Eigen::Matrix<double, 6, 14> N = Qc.rightCols<6>().transpose();
+  const Eigen::Matrix<double, 4, 14> P = qr.matrixQR().block<4, 4>(4, 4).triangularView<Eigen::Upper>().solve(
+      Qc.leftCols<4>().transpose());
+  // (s1, c1, s2, c2) = PA (1, c3', s3') ⊗ X45 with PA = P [A0 A1 A2], A = left_ with Q's constant
+  // column moved to the left side
+  Eigen::Matrix<double, 4, 27> PA = P.lazyProduct(left_);
+  PA.col(8).noalias() -= P * Q.col(8);
   // 6 equations C(θ3') m9 = 0, C = C0 + cos θ3' C1 + sin θ3' C2, in the monomials m9 = x4^i x5^j
   // (i, j ≤ 2) of the half-angle tangents of θ4', θ5' (X45 (1 + x4²)(1 + x5²) = K m9, AK
-  // precomputed: A0 K = (left A0) K − Q8 K8); rows scaled to unit size
+  // precomputed, with Q's constant column moved left: A0 K = (left A0) K − Q8 K8); rows scaled to
+  // unit size
   static const Eigen::Matrix<double, 9, 9> K = half_angle_map();
   Eigen::Matrix<double, 14, 9> A0K = leftK_.leftCols<9>();
   A0K.noalias() -= Q.col(8) * K.row(8);
@@ -394,7 +432,7 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
   // determinant whose vector lacks the structure is inaccurate: the eigenvalues decide then.
   static constexpr double rhs[2][6] = {{0.3, 0.62, 0.94, 1.26, 1.58, 1.9}, {1.7, -1.1, 0.45, 1.3, -0.8, 0.95}};
   int nroots = 0;
-  double roots[24];
+  double roots[24], roots_c[24], roots_s[24];  // θ3' and its cosine and sine
   Eigen::Matrix<double, 12, 24> nulls;
   double th_det[24];  // the determinant's roots, for when the eigenvalue iteration fails
   bool dbl_det[24] = {};
@@ -419,20 +457,28 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     }
     nroots = 0;
     bool retry = false;
+    PivotOrder order;  // each root's row order is the next one's hint
     for (int k = 0; k < nth && nroots < 24 && !retry; ++k) {
-      const Reduced R(C, std::cos(th[k]), std::sin(th[k]));
-      Vec12 z[2] = {R.null_vector(rhs[0]), R.null_vector(rhs[1])};
-      if (!z[0].allFinite() || !z[1].allFinite()) continue;
+      const double ck = std::cos(th[k]), sk = std::sin(th[k]);
+      const Reduced R(C, ck, sk, order);
+      order = R.order;
+      auto keep = [&](const Vec12& z) {
+        roots[nroots] = th[k], roots_c[nroots] = ck, roots_s[nroots] = sk;
+        nulls.col(nroots++) = z;
+      };
+      Vec12 z[2] = {R.null_vector(rhs[0]), Vec12()};
+      if (!z[0].allFinite()) continue;
       z[0].normalize();
       if (!dbl[k] && structure_residual(z[0]) <= 1e-6) {
-        roots[nroots] = th[k];
-        nulls.col(nroots++) = z[0];
+        keep(z[0]);
         continue;
       }
       if (!eigen && !dbl[k]) {
         retry = true;
         continue;
       }
+      z[1] = R.null_vector(rhs[1]);
+      if (!z[1].allFinite()) continue;
       z[1] -= z[1].dot(z[0]) * z[0];
       z[1].normalize();
       double best[3] = {0, 0, 0}, size = -1.0;  // the best-scaled of the six relations
@@ -447,14 +493,8 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
         }
       double t[2];  // α/β (β = 1), or β/α = 0 when the quadratic's leading coefficient vanishes
       const int nt = poly::real_roots(best, 2, t);
-      for (int r = 0; r < nt && nroots < 24; ++r) {
-        roots[nroots] = th[k];
-        nulls.col(nroots++) = (t[r] * z[0] + z[1]).normalized();
-      }
-      if (nt == 0) {  // not a monomial vector in the span either: the first one alone
-        roots[nroots] = th[k];
-        nulls.col(nroots++) = z[0];
-      }
+      for (int r = 0; r < nt && nroots < 24; ++r) keep((t[r] * z[0] + z[1]).normalized());
+      if (nt == 0) keep(z[0]);  // not a monomial vector in the span either: the first one alone
     }
     if (!retry) break;
   }
@@ -476,25 +516,35 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     // cos u = (d² − n²) / (d² + n²), sin u = 2 n d / (d² + n²) for u = 2 atan2(n, d)
     const double n4 = m[d4 + 3], e4 = m[d4], n5 = m[d5 + 1], e5 = m[d5];
     const double r4 = n4 * n4 + e4 * e4, r5 = n5 * n5 + e5 * e5;
-    const double u3 = roots[k], c3 = std::cos(u3), s3 = std::sin(u3);
-    double q[6];
+    // the angles, and their cosines and sines (fk and J_s then need no trigonometric calls)
+    const double u3 = roots[k], c3 = roots_c[k], s3 = roots_s[k];
+    const double c4 = (e4 * e4 - n4 * n4) / r4, s4 = 2.0 * n4 * e4 / r4, c5 = (e5 * e5 - n5 * n5) / r5,
+                 s5 = 2.0 * n5 * e5 / r5;
+    double q[6], cq[6], sq[6];
+    auto shifted = [&](int j, double c, double s, int i) {
+      cq[j] = c * offset_cos_[i] - s * offset_sin_[i], sq[j] = s * offset_cos_[i] + c * offset_sin_[i];
+    };
+    shifted(2, c3, s3, 0), shifted(3, c4, s4, 1), shifted(4, c5, s5, 2);
     q[2] = u3 + offset_[0], q[3] = 2.0 * detail::atan2(n4, e4) + offset_[1], q[4] = 2.0 * detail::atan2(n5, e5) + offset_[2];
-    const Vec9 x45 = products((e4 * e4 - n4 * n4) / r4, 2.0 * n4 * e4 / r4, (e5 * e5 - n5 * n5) / r5, 2.0 * n5 * e5 / r5);
-    const Vec14 rhs14 = (A0 + c3 * A1 + s3 * A2) * x45;
-    const Eigen::Matrix<double, 8, 1> x12 = qr.solve(rhs14);
-    q[0] = detail::atan2(x12[4], x12[5]);
-    q[1] = detail::atan2(x12[6], x12[7]);
-    // fk(q) = F0 G7⁻¹ Rz(θ6) G7 with F0 = fk(q | θ6 = 0), and J_s(q) does not depend on θ6
-    q[5] = 0.0;
-    Eigen::Map<Eigen::Matrix<double, 6, 1>> qv(q);
-    Mat4 F0;
-    const Jacobian J = chain_.jacobian_space(qv, F0);
-    const Mat4 R6 = G_[6] * lie::inverse_se3(F0) * T * lie::inverse_se3(G_[6]);  // Rz(θ6)
-    q[5] = detail::atan2(R6(1, 0), R6(0, 0));
-    Mat4 E6 = lie::inverse_se3(G_[6]) * rz(std::cos(q[5]), std::sin(q[5])) * G_[6];
-    E6.topRightCorner<3, 1>() *= scale_;  // back in the chain's units
-    const Mat4 F = F0 * E6;
-    if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2, &J, &F)) continue;  // kept at 1e-10
+    const Eigen::Matrix<double, 4, 1> x12 =
+        (PA.leftCols<9>() + c3 * PA.middleCols<9>(9) + s3 * PA.rightCols<9>()) * products(c4, s4, c5, s5);
+    const double h1 = std::sqrt(x12[0] * x12[0] + x12[1] * x12[1]), h2 = std::sqrt(x12[2] * x12[2] + x12[3] * x12[3]);
+    if (!(h1 > 0.0) || !(h2 > 0.0)) continue;
+    cq[0] = x12[1] / h1, sq[0] = x12[0] / h1, cq[1] = x12[3] / h2, sq[1] = x12[2] / h2;
+    q[0] = detail::atan2(sq[0], cq[0]), q[1] = detail::atan2(sq[1], cq[1]);
+    // F0 = fk(q | θ6 = 0) and J_s(q), which does not depend on θ6; Rz(θ6) = G7 F0⁻¹ T G7⁻¹, whose
+    // first column is (cos θ6, sin θ6, 0); fk(q) = F0 G7⁻¹ Rz(θ6) G7
+    cq[5] = 1.0, sq[5] = 0.0;
+    Jacobian J;
+    const Mat4 F0 = chain_.fk_cos_sin(cq, sq, &J);
+    const Mat3 RG = G_[6].topLeftCorner<3, 3>();
+    const Vec3 w = F0.topLeftCorner<3, 3>().transpose() * (T.topLeftCorner<3, 3>() * RG.row(0).transpose());
+    const double x6 = RG.row(0).dot(w), y6 = RG.row(1).dot(w), h6 = std::sqrt(x6 * x6 + y6 * y6);
+    if (!(h6 > 0.0)) continue;
+    cq[5] = x6 / h6, sq[5] = y6 / h6, q[5] = detail::atan2(y6, x6);
+    const Mat4 F = F0 * (Mat4::Identity() + sq[5] * E6s_ + (1.0 - cq[5]) * E6c_);
+    const detail::NewtonStart start{cq, sq, &J, &F};
+    if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2, &start)) continue;  // kept at 1e-10
     for (double& a : q) a = wrap_angle(a);
     bool dup = false;
     for (int s = 0; s < count && !dup; ++s) {

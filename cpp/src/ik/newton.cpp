@@ -3,39 +3,80 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
+#include <cmath>
 
 #include "screwkit/lie/so3.hpp"
 
 namespace screwkit::detail {
 
+namespace {
+
+/// cos d, sin d; by their Taylor series for a Newton step's small d (error < d⁶/720).
+void small_cos_sin(double d, double& c, double& s) noexcept {
+  if (std::abs(d) < 1e-3) {
+    const double d2 = d * d;
+    c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0), s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+  } else {
+    c = std::cos(d), s = std::sin(d);
+  }
+}
+
+}  // namespace
+
 bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, double scale, int iterations,
-                  double give_up, const Jacobian* J0, const Mat4* F0) {
+                  double give_up, const NewtonStart* start) {
+  const int n = chain.dof();
   Eigen::Map<Eigen::Matrix<double, 6, 1>> qv(q);
+  double c[6], s[6];
+  if (start) std::copy(start->cos_q, start->cos_q + n, c), std::copy(start->sin_q, start->sin_q + n, s);
+  // fk at q, and J_s there when asked
+  auto evaluate = [&](Jacobian* J) {
+    if (start) return chain.fk_cos_sin(c, s, J);
+    if (J) {
+      Mat4 F;
+      *J = chain.jacobian_space(qv, F);
+      return F;
+    }
+    return chain.fk(qv);
+  };
   const Mat3 RT = T.topLeftCorner<3, 3>();
   const Vec3 pT = T.topRightCorner<3, 1>();
   Eigen::Matrix<double, 6, 1> best = qv;
   double best_err = 1e300;
-  for (int it = 0; it < iterations; ++it) {
-    Mat4 F;
-    const Jacobian J = (it == 0 && J0 && F0) ? (F = *F0, *J0) : chain.jacobian_space(qv, F);
+  Jacobian J;
+  const Jacobian* Jp = start ? start->J : nullptr;  // J_s at q, when known
+  Mat4 F = start && start->F ? *start->F : evaluate(nullptr);
+  for (int it = 0;; ++it) {
     const Vec3 dp = pT - F.topRightCorner<3, 1>();
     const Vec3 dw = lie::vee3(RT * F.topLeftCorner<3, 3>().transpose());  // ≈ rotation error (small)
     const double err = std::max(dp.norm() / scale, dw.norm());
     if (err < best_err) best_err = err, best = qv;
-    if (err <= 1e-15 || err > give_up) break;
+    if (err <= 1e-15 || err > give_up || it + 1 >= iterations) break;
+    if (!Jp) F = evaluate(&J), Jp = &J;
     Twist V;
     V << dw, dp - dw.cross(Vec3(F.topRightCorner<3, 1>()));
+    Eigen::Matrix<double, 6, 1> dq = Eigen::Matrix<double, 6, 1>::Zero();
     if (fixed < 0) {
-      const Eigen::Matrix<double, 6, 6> Js = J;
-      qv += Js.partialPivLu().solve(V);
+      const Eigen::Matrix<double, 6, 6> Js = *Jp;
+      dq = Js.partialPivLu().solve(V);
     } else {
       Eigen::Matrix<double, 6, 5> Jr;
       for (int j = 0, k = 0; j < 6; ++j)
-        if (j != fixed) Jr.col(k++) = J.col(j);
+        if (j != fixed) Jr.col(k++) = Jp->col(j);
       const Eigen::Matrix<double, 5, 1> d = Jr.colPivHouseholderQr().solve(V);
       for (int j = 0, k = 0; j < 6; ++j)
-        if (j != fixed) qv[j] += d[k++];
+        if (j != fixed) dq[j] = d[k++];
     }
+    qv += dq;
+    if (start)
+      for (int j = 0; j < n; ++j) {
+        double cd, sd;
+        small_cos_sin(dq[j], cd, sd);
+        const double cj = c[j] * cd - s[j] * sd;
+        s[j] = s[j] * cd + c[j] * sd, c[j] = cj;
+      }
+    F = evaluate(nullptr);
+    Jp = nullptr;
   }
   qv = best;
   return best_err <= 1e-10;

@@ -224,7 +224,7 @@ void Chain::check_q(const Eigen::Ref<const Eigen::VectorXd>& v, const char* what
 }
 
 template <class Visit>
-void Chain::walk(const Eigen::Ref<const Eigen::VectorXd>& q, Mat3& R, Vec3& p, Visit&& visit) const {
+void Chain::walk(const double* c, const double* s, const double* q, Mat3& R, Vec3& p, Visit&& visit) const {
   R.setIdentity();
   p.setZero();
   const int n = dof();
@@ -233,10 +233,9 @@ void Chain::walk(const Eigen::Ref<const Eigen::VectorXd>& q, Mat3& R, Vec3& p, V
     p.noalias() += R * L.p;
     R = R * L.R;
     if (types_[i] == JointType::Revolute) {
-      const double c = std::cos(q[i]), s = std::sin(q[i]);
       const Vec3 x = R.col(0), y = R.col(1);
-      R.col(0) = c * x + s * y;
-      R.col(1) = c * y - s * x;
+      R.col(0) = c[i] * x + s[i] * y;
+      R.col(1) = c[i] * y - s[i] * x;
     } else {
       p.noalias() += q[i] * R.col(2);
     }
@@ -244,11 +243,15 @@ void Chain::walk(const Eigen::Ref<const Eigen::VectorXd>& q, Mat3& R, Vec3& p, V
   }
 }
 
-Mat4 Chain::fk(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+template <class Visit>
+void Chain::walk(const Eigen::Ref<const Eigen::VectorXd>& q, Mat3& R, Vec3& p, Visit&& visit) const {
   check_q(q, "q");
-  Mat3 R;
-  Vec3 p;
-  walk(q, R, p, [](int, const Mat3&, const Vec3&) {});
+  double c[kMaxDof], s[kMaxDof];
+  for (int i = 0; i < dof(); ++i) c[i] = std::cos(q[i]), s[i] = std::sin(q[i]);
+  walk(c, s, q.data(), R, p, visit);
+}
+
+Mat4 Chain::end_pose(const Mat3& R, const Vec3& p) const {
   const Rigid& L = steps_.back();
   Mat4 T = Mat4::Identity();
   T.topLeftCorner<3, 3>() = R * L.R;
@@ -256,8 +259,14 @@ Mat4 Chain::fk(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   return T;
 }
 
+Mat4 Chain::fk(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  Mat3 R;
+  Vec3 p;
+  walk(q, R, p, [](int, const Mat3&, const Vec3&) {});
+  return end_pose(R, p);
+}
+
 void Chain::link_poses(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4* out) const {
-  check_q(q, "q");
   Mat3 R;
   Vec3 p;
   walk(q, R, p, [&](int i, const Mat3& Ri, const Vec3& pi) {
@@ -268,24 +277,42 @@ void Chain::link_poses(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4* out) co
   });
 }
 
+namespace {
+
+// Column i of J_s: the joint frame's z axis and origin give [z; p × z] (revolute) or [0; z].
+inline void jacobian_column(JointType t, const Mat3& R, const Vec3& p, Eigen::Ref<Twist> col) {
+  const Vec3 z = R.col(2);
+  if (t == JointType::Revolute) {
+    col << z, p.cross(z);
+  } else {
+    col << Vec3::Zero(), z;
+  }
+}
+
+}  // namespace
+
 Jacobian Chain::jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4& T_base_ee) const {
-  check_q(q, "q");
   Jacobian J(6, dof());
   Mat3 R;
   Vec3 p;
-  walk(q, R, p, [&](int i, const Mat3& Ri, const Vec3& pi) {
-    const Vec3 z = Ri.col(2);
-    if (types_[i] == JointType::Revolute) {
-      J.col(i) << z, pi.cross(z);
-    } else {
-      J.col(i) << Vec3::Zero(), z;
-    }
-  });
-  const Rigid& L = steps_.back();
-  T_base_ee.setIdentity();
-  T_base_ee.topLeftCorner<3, 3>() = R * L.R;
-  T_base_ee.topRightCorner<3, 1>() = p + R * L.p;
+  walk(q, R, p, [&](int i, const Mat3& Ri, const Vec3& pi) { jacobian_column(types_[i], Ri, pi, J.col(i)); });
+  T_base_ee = end_pose(R, p);
   return J;
+}
+
+Mat4 Chain::fk_cos_sin(const double* cos_q, const double* sin_q, Jacobian* J_space) const {
+  for (const JointType t : types_)
+    if (t != JointType::Revolute) throw std::invalid_argument("fk_cos_sin: every joint must be revolute");
+  Mat3 R;
+  Vec3 p;
+  if (J_space) {
+    J_space->resize(6, dof());
+    walk(cos_q, sin_q, nullptr, R, p,
+         [&](int i, const Mat3& Ri, const Vec3& pi) { jacobian_column(JointType::Revolute, Ri, pi, J_space->col(i)); });
+  } else {
+    walk(cos_q, sin_q, nullptr, R, p, [](int, const Mat3&, const Vec3&) {});
+  }
+  return end_pose(R, p);
 }
 
 Jacobian Chain::jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q) const {

@@ -92,9 +92,9 @@ double trig_newton(const double* a, const double* b, int n, int order, double t,
 }
 
 /// The root in [sa, sb] ⊂ [0, 1] of the cubic c0 + c1 s + c2 s² + c3 s³, monotonic there with values
-/// of opposite signs at the ends: safeguarded Newton.
-double cubic_root(const double* c, double sa, double sb, double fa) noexcept {
-  double s = 0.5 * (sa + sb);
+/// fa, fb of opposite signs at the ends: safeguarded Newton from the secant's root.
+double cubic_root(const double* c, double sa, double sb, double fa, double fb) noexcept {
+  double s = sa + (sb - sa) * fa / (fa - fb);  // the secant's root: the start
   for (int it = 0; it < 60; ++it) {
     const double f = ((c[3] * s + c[2]) * s + c[1]) * s + c[0], df = (3.0 * c[3] * s + 2.0 * c[2]) * s + c[1];
     if (f == 0.0) return s;
@@ -102,7 +102,7 @@ double cubic_root(const double* c, double sa, double sb, double fa) noexcept {
     else sb = s;
     double sn = df != 0.0 ? s - f / df : 0.5 * (sa + sb);
     if (!(sn > std::min(sa, sb) && sn < std::max(sa, sb))) sn = 0.5 * (sa + sb);
-    if (std::abs(sn - s) <= 1e-12) return sn;
+    if (std::abs(sn - s) <= 1e-10) return sn;
     s = sn;
   }
   return s;
@@ -232,22 +232,31 @@ struct TrigRoots {
       add(te, true);
   }
 
+  /// The common case: no root in an interval of length h with p, p′ = p0, d0 and p1, d1 at its
+  /// ends, where |p − H| ≤ E for the cubic Hermite interpolant H: H is monotonic (H′ keeps its sign
+  /// at the ends and at its vertex) and stays further than E from zero.
+  static bool clear(double h, double E, double p0, double p1, double d0, double d1) noexcept {
+    // without branches (the grid's intervals are tested in a vectorisable loop); c3 = 0 gives an
+    // infinite or NaN vertex, not inside
+    const double c2 = 3.0 * (p1 - p0) - h * (2.0 * d0 + d1), c3 = 2.0 * (p0 - p1) + h * (d0 + d1);
+    const double sv = -c2 / (3.0 * c3);
+    const bool inside = (sv > 0.0) & (sv < 1.0);
+    const bool keeps_sign = !inside | (((2.0 * c2 + 3.0 * c3 * sv) * sv + h * d0) * d0 > 0.0);
+    return (p0 * p1 > 0.0) & (std::min(std::abs(p0), std::abs(p1)) > E) & (d0 * d1 > 0.0) & keeps_sign;
+  }
+
   /// The roots in (t0, t0 + h] from p, p′ at the ends.
   void interval(double t0, double h, double p0, double p1, double d0, double d1) noexcept {
     auto sgn = [](double v) { return (v > 0.0) - (v < 0.0); };
     // |p − H| ≤ E and |p′ − H′| ≤ E1 for the cubic Hermite interpolant H (max|p⁗| ≤ B4), plus rounding
     const double h3 = h * h * h, E = h3 * h / 384.0 * B4 + floor, E1 = 0.02 * h3 * B4 + n * floor;
+    if (clear(h, E, p0, p1, d0, d1)) return;
     const bool can_split = h3 * h / 384.0 * B4 > floor && h > 1e-12;
     const double c[4] = {p0, h * d0, 3.0 * (p1 - p0) - h * (2.0 * d0 + d1), 2.0 * (p0 - p1) + h * (d0 + d1)};
     auto H = [&](double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; };
     auto dH = [&](double s) { return (3.0 * c[3] * s + 2.0 * c[2]) * s + c[1]; };
     auto d2H = [&](double s) { return 6.0 * c[3] * s + 2.0 * c[2]; };
     const double eta2 = imag_tol * imag_tol;
-    if (sgn(p0) * sgn(p1) > 0 && std::min(std::abs(p0), std::abs(p1)) > E && sgn(d0) * sgn(d1) > 0) {
-      // the common case: H monotonic (H′ keeps its sign: at the ends and at its vertex), no root
-      const double sv = c[3] != 0.0 ? -c[2] / (3.0 * c[3]) : -1.0;
-      if (!(sv > 0.0 && sv < 1.0) || sgn(dH(sv)) == sgn(d0)) return;
-    }
     // breakpoints: the ends and H's extrema inside
     double s[4] = {0.0}, f[4] = {p0};
     int nb = 1;
@@ -267,7 +276,7 @@ struct TrigRoots {
     for (int k = 0; k + 1 < nb; ++k) {
       // a piece without a sign change has no root unless an end is within E of zero with a slope
       // within 2E1 (p may turn there); one with a sign change has one unless H crosses that slowly
-      sr[k] = sgn(f[k]) * sgn(f[k + 1]) < 0 ? cubic_root(c, s[k], s[k + 1], f[k]) : -1.0;
+      sr[k] = sgn(f[k]) * sgn(f[k + 1]) < 0 ? cubic_root(c, s[k], s[k + 1], f[k], f[k + 1]) : -1.0;
       auto flat_end = [&](int e) { return std::abs(f[e]) <= E && std::abs(dH(s[e])) <= 2.0 * E1 * h; };
       if (sr[k] < 0.0) flat[k] = flat[k] || flat_end(k), flat[k + 1] = flat[k + 1] || flat_end(k + 1);
       ambiguous = ambiguous || (sr[k] < 0.0 ? flat_end(k) || flat_end(k + 1) : std::abs(dH(sr[k])) <= 2.0 * E1 * h);
@@ -333,7 +342,11 @@ int trig_real_roots(const double* a_in, const double* b_in, int n, double* roots
   TrigRoots r{a, b, n, B4, rounding * size, imag_tol};
   if (p[0] == 0.0) r.add(0.0, d[0] == 0.0);
   const double h = 2.0 * M_PI / N;
-  for (int j = 0; j < N; ++j) r.interval(j * h, h, p[j], p[j + 1], d[j], d[j + 1]);
+  const double E = h * h * h * h / 384.0 * B4 + r.floor;  // as in TrigRoots::interval
+  bool busy[N];
+  for (int j = 0; j < N; ++j) busy[j] = !TrigRoots::clear(h, E, p[j], p[j + 1], d[j], d[j + 1]);
+  for (int j = 0; j < N; ++j)
+    if (busy[j]) r.interval(j * h, h, p[j], p[j + 1], d[j], d[j + 1]);
   // clean-up: into [0, 2π), ascending, one root where a grid point or the interval logic reported
   // it twice (within 1e-12, or 1e-8 for a double one), and at most 2n: beyond that (rounding in a
   // cluster) the closest neighbours merge, and the result is flagged unresolved

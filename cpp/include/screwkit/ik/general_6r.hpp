@@ -52,6 +52,8 @@ class General6R {
   Chain chain_;
   Mat4 G_[7];                           // translations in units of scale_
   double offset_[3];                    // θ3, θ4, θ5 = half-angle variable + offset
+  double offset_cos_[3], offset_sin_[3];
+  Mat4 E6s_, E6c_;                      // G7⁻¹ Rz(θ6) G7 = I + sin θ6 E6s_ + (1 − cos θ6) E6c_ (chain units)
   Eigen::Matrix<double, 14, 27> left_;  // (1, c3', s3') ⊗ X45' coefficients of the 14 left quantities
   Eigen::Matrix<double, 14, 27> leftK_;  // the same in the monomials of the half-angle tangents x4, x5
   double scale_;                        // the reach: the length unit inside, and of the tolerance

@@ -74,6 +74,10 @@ class Chain {
   Jacobian jacobian_body(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   /// Space Jacobian and end-effector pose in one pass.
   Jacobian jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4& T_base_ee) const;
+  /// T_base_ee (and J_s into *J_space when given) at the joint angles with cosines cos_q[i] and
+  /// sines sin_q[i] (n each): fk without trigonometric calls, for solvers that have them. Throws
+  /// std::invalid_argument unless every joint is revolute.
+  Mat4 fk_cos_sin(const double* cos_q, const double* sin_q, Jacobian* J_space = nullptr) const;
   /// Selig & Wu §II: dS_j/dt = Σ_{i<j} q̇_i [S_i, S_j]; the columns of dJ_s/dt.
   Jacobian screw_rates(const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd) const;
@@ -95,9 +99,15 @@ class Chain {
     Vec3 p;
   };
   void check_q(const Eigen::Ref<const Eigen::VectorXd>& v, const char* what) const;
-  // Walks the chain; calls visit(i, R, p) with the pose of joint frame J_i at q (after Z(q_i)).
+  // Walks the chain; calls visit(i, R, p) with the pose of joint frame J_i at q (after Z(q_i)):
+  // revolute joint i by cos c[i] and sin s[i], prismatic joint i by q[i].
+  template <class Visit>
+  void walk(const double* c, const double* s, const double* q, Mat3& R, Vec3& p, Visit&& visit) const;
+  // The same at q (checked for size).
   template <class Visit>
   void walk(const Eigen::Ref<const Eigen::VectorXd>& q, Mat3& R, Vec3& p, Visit&& visit) const;
+  // T_base_ee from the last joint frame's pose (R, p).
+  Mat4 end_pose(const Mat3& R, const Vec3& p) const;
 
   std::vector<Twist> screws_;
   Mat4 home_;
