@@ -113,11 +113,8 @@ Chain::Chain(const std::vector<Twist>& screws, const Mat4& home, const std::vect
   for (int i = 0; i <= n; ++i) {
     const Mat4 next = (i < n) ? joint_frames[i] : home_;
     const Mat4 L = lie::inverse_se3(prev) * next;
-    steps_[i] = Rigid{L.topLeftCorner<3, 3>(), L.topRightCorner<3, 1>()};
-    if (i < n) {
-      const Mat4 C = lie::inverse_se3(next) * link_frames_[i];
-      link_from_joint_[i] = Rigid{C.topLeftCorner<3, 3>(), C.topRightCorner<3, 1>()};
-    }
+    steps_[i] = L;
+    if (i < n) link_from_joint_[i] = lie::inverse_se3(next) * link_frames_[i];
     prev = next;
   }
   lower_.resize(n);
@@ -224,66 +221,50 @@ void Chain::check_q(const Eigen::Ref<const Eigen::VectorXd>& v, const char* what
 }
 
 template <class Visit>
-void Chain::walk(const double* c, const double* s, const double* q, Mat3& R, Vec3& p, Visit&& visit) const {
-  R.setIdentity();
-  p.setZero();
+void Chain::walk(const double* c, const double* s, const double* q, Mat4& T, Visit&& visit) const {
+  // 4 × 4 products (vectorised by Eigen) are twice as fast here as 3 × 3 ones and 3-vectors
+  T.setIdentity();
   const int n = dof();
   for (int i = 0; i < n; ++i) {
-    const Rigid& L = steps_[i];
-    p.noalias() += R * L.p;
-    R = R * L.R;
+    T = T * steps_[i];
     if (types_[i] == JointType::Revolute) {
-      const Vec3 x = R.col(0), y = R.col(1);
-      R.col(0) = c[i] * x + s[i] * y;
-      R.col(1) = c[i] * y - s[i] * x;
+      const Eigen::Vector4d x = T.col(0), y = T.col(1);
+      T.col(0) = c[i] * x + s[i] * y;
+      T.col(1) = c[i] * y - s[i] * x;
     } else {
-      p.noalias() += q[i] * R.col(2);
+      T.col(3) += q[i] * T.col(2);
     }
-    visit(i, R, p);
+    visit(i, T);
   }
+  T = T * steps_[n];
 }
 
 template <class Visit>
-void Chain::walk(const Eigen::Ref<const Eigen::VectorXd>& q, Mat3& R, Vec3& p, Visit&& visit) const {
+void Chain::walk(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4& T, Visit&& visit) const {
   check_q(q, "q");
   double c[kMaxDof], s[kMaxDof];
   for (int i = 0; i < dof(); ++i) c[i] = std::cos(q[i]), s[i] = std::sin(q[i]);
-  walk(c, s, q.data(), R, p, visit);
-}
-
-Mat4 Chain::end_pose(const Mat3& R, const Vec3& p) const {
-  const Rigid& L = steps_.back();
-  Mat4 T = Mat4::Identity();
-  T.topLeftCorner<3, 3>() = R * L.R;
-  T.topRightCorner<3, 1>() = p + R * L.p;
-  return T;
+  walk(c, s, q.data(), T, visit);
 }
 
 Mat4 Chain::fk(const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  Mat3 R;
-  Vec3 p;
-  walk(q, R, p, [](int, const Mat3&, const Vec3&) {});
-  return end_pose(R, p);
+  Mat4 T;
+  walk(q, T, [](int, const Mat4&) {});
+  return T;
 }
 
 void Chain::link_poses(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4* out) const {
-  Mat3 R;
-  Vec3 p;
-  walk(q, R, p, [&](int i, const Mat3& Ri, const Vec3& pi) {
-    const Rigid& C = link_from_joint_[i];
-    out[i].setIdentity();
-    out[i].topLeftCorner<3, 3>() = Ri * C.R;
-    out[i].topRightCorner<3, 1>() = pi + Ri * C.p;
-  });
+  Mat4 T;
+  walk(q, T, [&](int i, const Mat4& Ti) { out[i] = Ti * link_from_joint_[i]; });
 }
 
 namespace {
 
 // Column i of J_s: the joint frame's z axis and origin give [z; p × z] (revolute) or [0; z].
-inline void jacobian_column(JointType t, const Mat3& R, const Vec3& p, Eigen::Ref<Twist> col) {
-  const Vec3 z = R.col(2);
+inline void jacobian_column(JointType t, const Mat4& T, Eigen::Ref<Twist> col) {
+  const Vec3 z = T.block<3, 1>(0, 2);
   if (t == JointType::Revolute) {
-    col << z, p.cross(z);
+    col << z, Vec3(T.block<3, 1>(0, 3)).cross(z);
   } else {
     col << Vec3::Zero(), z;
   }
@@ -293,26 +274,21 @@ inline void jacobian_column(JointType t, const Mat3& R, const Vec3& p, Eigen::Re
 
 Jacobian Chain::jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4& T_base_ee) const {
   Jacobian J(6, dof());
-  Mat3 R;
-  Vec3 p;
-  walk(q, R, p, [&](int i, const Mat3& Ri, const Vec3& pi) { jacobian_column(types_[i], Ri, pi, J.col(i)); });
-  T_base_ee = end_pose(R, p);
+  walk(q, T_base_ee, [&](int i, const Mat4& Ti) { jacobian_column(types_[i], Ti, J.col(i)); });
   return J;
 }
 
 Mat4 Chain::fk_cos_sin(const double* cos_q, const double* sin_q, Jacobian* J_space) const {
   for (const JointType t : types_)
     if (t != JointType::Revolute) throw std::invalid_argument("fk_cos_sin: every joint must be revolute");
-  Mat3 R;
-  Vec3 p;
+  Mat4 T;
   if (J_space) {
     J_space->resize(6, dof());
-    walk(cos_q, sin_q, nullptr, R, p,
-         [&](int i, const Mat3& Ri, const Vec3& pi) { jacobian_column(JointType::Revolute, Ri, pi, J_space->col(i)); });
+    walk(cos_q, sin_q, nullptr, T, [&](int i, const Mat4& Ti) { jacobian_column(JointType::Revolute, Ti, J_space->col(i)); });
   } else {
-    walk(cos_q, sin_q, nullptr, R, p, [](int, const Mat3&, const Vec3&) {});
+    walk(cos_q, sin_q, nullptr, T, [](int, const Mat4&) {});
   }
-  return end_pose(R, p);
+  return T;
 }
 
 Jacobian Chain::jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q) const {

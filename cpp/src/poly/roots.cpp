@@ -40,19 +40,6 @@ double bracketed_root(const double* c, int deg, double lo, double hi, double plo
 }
 
 
-/// p, p′, p″ of the trigonometric polynomial at θ (cos kθ, sin kθ by rotation from cos θ, sin θ).
-void trig_eval(const double* a, const double* b, int n, double t, double* v) noexcept {
-  const double c1 = std::cos(t), s1 = std::sin(t);
-  double ck = 1.0, sk = 0.0, p = a[0], d = 0.0, dd = 0.0;
-  for (int k = 1; k <= n; ++k) {
-    const double cn = ck * c1 - sk * s1;
-    sk = sk * c1 + ck * s1, ck = cn;
-    const double u = a[k] * ck + b[k] * sk, w = b[k] * ck - a[k] * sk;
-    p += u, d += k * w, dd -= k * k * u;
-  }
-  v[0] = p, v[1] = d, v[2] = dd;
-}
-
 constexpr int kTrigGrid = 128;  // the sampling grid on the circle
 
 /// cos kθ_j and sin kθ_j, k = 1 … 16, θ_j = 2π j / 128 (row k − 1, contiguous in j).
@@ -70,6 +57,27 @@ const TrigTable& trig_table() {
     return t;
   }();
   return table;
+}
+
+/// p, p′, p″ of the trigonometric polynomial at θ (cos kθ, sin kθ by rotation from cos θ, sin θ,
+/// which come from the grid's table and the Taylor series of the offset, |δ| ≤ π/128).
+void trig_eval(const double* a, const double* b, int n, double t, double* v) noexcept {
+  const TrigTable& tab = trig_table();
+  const double h = 2.0 * M_PI / kTrigGrid;
+  const double jr = std::nearbyint(t / h), d = t - jr * h, d2 = d * d;
+  const int j = static_cast<int>(jr) & (kTrigGrid - 1);  // two's complement: negative j wraps too
+  // errors below |δ|¹¹/11! and |δ|¹²/12! (< 1e-25)
+  const double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+  const double cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+  const double c1 = tab.c[0][j] * cd - tab.s[0][j] * sd, s1 = tab.s[0][j] * cd + tab.c[0][j] * sd;
+  double ck = 1.0, sk = 0.0, p = a[0], dp = 0.0, dd = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    const double cn = ck * c1 - sk * s1;
+    sk = sk * c1 + ck * s1, ck = cn;
+    const double u = a[k] * ck + b[k] * sk, w = b[k] * ck - a[k] * sk;
+    p += u, dp += k * w, dd -= k * k * u;
+  }
+  v[0] = p, v[1] = dp, v[2] = dd;
 }
 
 /// Newton on p (order 0) or p′ (order 1) from t, kept inside [lo, hi] (else bisection on the values

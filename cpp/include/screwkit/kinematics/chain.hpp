@@ -94,20 +94,14 @@ class Chain {
  private:
   // exp(q S_i) = J_i Z(q) J_i⁻¹ with J_i a frame whose z axis is joint i's axis, so that
   // T(q) = L_1 Z(q1) L_2 Z(q2) … L_n Z(qn) L_{n+1}, L_i = J_{i-1}⁻¹ J_i, L_{n+1} = J_n⁻¹ M.
-  struct Rigid {
-    Mat3 R;
-    Vec3 p;
-  };
   void check_q(const Eigen::Ref<const Eigen::VectorXd>& v, const char* what) const;
-  // Walks the chain; calls visit(i, R, p) with the pose of joint frame J_i at q (after Z(q_i)):
-  // revolute joint i by cos c[i] and sin s[i], prismatic joint i by q[i].
+  // Walks the chain to T = T_base_ee; calls visit(i, T_i) with the pose of joint frame J_i (after
+  // Z(q_i)): revolute joint i by cos c[i] and sin s[i], prismatic joint i by q[i].
   template <class Visit>
-  void walk(const double* c, const double* s, const double* q, Mat3& R, Vec3& p, Visit&& visit) const;
+  void walk(const double* c, const double* s, const double* q, Mat4& T, Visit&& visit) const;
   // The same at q (checked for size).
   template <class Visit>
-  void walk(const Eigen::Ref<const Eigen::VectorXd>& q, Mat3& R, Vec3& p, Visit&& visit) const;
-  // T_base_ee from the last joint frame's pose (R, p).
-  Mat4 end_pose(const Mat3& R, const Vec3& p) const;
+  void walk(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4& T, Visit&& visit) const;
 
   std::vector<Twist> screws_;
   Mat4 home_;
@@ -116,8 +110,8 @@ class Chain {
   Eigen::VectorXd lower_, upper_;
   std::vector<LinkInertia> inertias_;
   std::string name_;
-  std::vector<Rigid> steps_;       // L_1 … L_{n+1}
-  std::vector<Rigid> link_from_joint_;  // J_i⁻¹ T_base_Li(0)
+  std::vector<Mat4> steps_;            // L_1 … L_{n+1}
+  std::vector<Mat4> link_from_joint_;  // J_i⁻¹ T_base_Li(0)
 };
 
 }  // namespace screwkit
