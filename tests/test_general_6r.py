@@ -115,15 +115,21 @@ def _prod(ca, sa, cb, sb):
     return np.array([sa * sb, sa * cb, ca * sb, ca * cb, sa, ca, sb, cb, 1.0])
 
 
-def reduced_system(a, alpha, d, T, rng):
-    """Sigma(theta3) X45 = 0 (6 equations) in half-angle tangents x3, x4, x5 as polynomials, fitted
-    from random samples (least squares, DH form A3 A4 A5 = A2^-1 A1^-1 T A6^-1)."""
+def reduced_left(a, alpha, d, rng, phi=0.0):
+    """The left side A3 A4 A5 (DH) in (1, c3, s3) x X45 of theta_i - phi (i = 3, 4, 5), fitted from
+    random samples (least squares)."""
     S = rng.uniform(-np.pi, np.pi, (80, 3))
     BL = np.array([np.concatenate([_prod(np.cos(t4), np.sin(t4), np.cos(t5), np.sin(t5)) * f
                                    for f in (1, np.cos(t3), np.sin(t3))]) for t3, t4, t5 in S])
-    YL = np.array([_quantities(_dh(a, alpha, d, 2, np.cos(t3), np.sin(t3)) @ _dh(a, alpha, d, 3, np.cos(t4), np.sin(t4))
-                               @ _dh(a, alpha, d, 4, np.cos(t5), np.sin(t5))) for t3, t4, t5 in S])
-    L = np.linalg.lstsq(BL, YL, rcond=None)[0].T
+    YL = np.array([_quantities(_dh(a, alpha, d, 2, np.cos(t3 + phi), np.sin(t3 + phi))
+                               @ _dh(a, alpha, d, 3, np.cos(t4 + phi), np.sin(t4 + phi))
+                               @ _dh(a, alpha, d, 4, np.cos(t5 + phi), np.sin(t5 + phi))) for t3, t4, t5 in S])
+    return np.linalg.lstsq(BL, YL, rcond=None)[0].T
+
+
+def reduced_system(a, alpha, d, T, rng, L):
+    """Sigma(theta3) X45 = 0 (6 equations) in half-angle tangents x3, x4, x5 as polynomials: the
+    right side A2^-1 A1^-1 T A6^-1 fitted from random samples like the left side L."""
     S2 = rng.uniform(-np.pi, np.pi, (40, 2))
     BR = np.array([_prod(np.cos(t1), np.sin(t1), np.cos(t2), np.sin(t2)) for t1, t2 in S2])
     T6 = T @ _inv(_dh(a, alpha, d, 5, 1.0, 0.0))
@@ -160,45 +166,74 @@ def _eval(terms, x):
     return sum(c * np.prod(np.power(x, e)) for e, c in terms.items())
 
 
+def _homotopy_real(eqs, rng, phi=0.0):
+    """Real (theta3, theta4, theta5) of the 6 equations (in the half-angle tangents of theta - phi):
+    three random combinations (degree 2 in each of x3, x4, x5: 48 paths from the product start
+    system), the real endpoints kept when all 6 equations hold; and whether the chart was
+    conclusive (no path at infinity or failed, no tangent beyond 100: theta - phi near pi)."""
+    W = rng.normal(size=(3, 6))
+    combo = []
+    for w in W:
+        t = {}
+        for wk, e in zip(w, eqs):
+            for key, c in e.items():
+                t[key] = t.get(key, 0.0) + wk * c
+        combo.append(t)
+    h = poly.solve_homotopy(_as_system(combo), seed=3, start="product")
+    size = max(max(abs(c) for c in e.values()) for e in eqs)
+    real = []
+    for x, is_real in zip(h.solutions, h.real):
+        if not is_real:
+            continue
+        xr = x.real
+        scale = size * np.prod(1 + xr ** 2)
+        if max(abs(_eval(e, xr)) for e in eqs) <= 1e-7 * scale:
+            real.append(2 * np.arctan(xr) + phi)
+    conclusive = np.all(h.ends == 0) and np.all(np.abs(h.solutions) <= 100)
+    return real, conclusive
+
+
+def _angles(rows):
+    return {tuple(np.round(np.angle(np.exp(1j * np.array(r))), 6)) for r in rows}
+
+
 def test_solution_count_equals_homotopy_on_the_same_equations():
-    """Three random combinations of the 6 reduced equations (total degree 6^3 = 216 paths), the
-    homotopy's finite solutions kept when all 6 hold; its real ones are the 6R's (theta3, theta4,
-    theta5), counted against general_6r's distinct (theta3, theta4, theta5). (Some paths of this
-    system end on singular sets where the tracker's endgame gives up; they are not counted.)"""
-    rng = np.random.default_rng(7)
-    checked = 0
-    for _ in range(20):
-        a, alpha, d = random_arm(rng)
+    """The 200 arms x 50 poses of test_random_general_arms: general_6r's distinct (theta3, theta4,
+    theta5) are as many as the homotopy's real solutions of the same reduced equations, built here
+    independently (two poses at a time: solve_homotopy releases the GIL). Where the half-angle
+    chart is inconclusive (a solution with theta near pi has a huge tangent and may end a path at
+    infinity) the homotopy also runs in the chart turned by pi/2, and the two charts' solutions are
+    merged."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def one_pose(args):
+        a, alpha, d, q, L, L90, seed = args
+        rng = np.random.default_rng(seed)
         chain = dh_chain(a, alpha, d)
-        for _ in range(2):
-            q = rng.uniform(-np.pi, np.pi, 6)
-            T = chain.fk(q)
-            sols = ik.general_6r(chain, T)
-            eqs = reduced_system(a, alpha, d, T, rng)
-            W = rng.normal(size=(3, 6))
-            combo = []
-            for w in W:
-                t = {}
-                for wk, e in zip(w, eqs):
-                    for key, c in e.items():
-                        t[key] = t.get(key, 0.0) + wk * c
-                combo.append(t)
-            h = poly.solve_homotopy(_as_system(combo), seed=3)
-            assert np.sum(h.ends == 0) >= len(sols)
-            size = max(max(abs(c) for c in e.values()) for e in eqs)
-            real = []
-            for x, is_real in zip(h.solutions, h.real):
-                if not is_real:
-                    continue
-                xr = x.real
-                scale = size * np.prod(1 + xr ** 2)
-                if max(abs(_eval(e, xr)) for e in eqs) <= 1e-7 * scale:
-                    real.append(2 * np.arctan(xr))
-            want = {tuple(np.round(np.angle(np.exp(1j * s[2:5])), 6)) for s in sols}
-            got = {tuple(np.round(np.angle(np.exp(1j * np.array(r))), 6)) for r in real}
-            assert len(got) == len(want), (len(got), len(want))
-            checked += 1
-    assert checked == 40
+        T = chain.fk(q)
+        sols = ik.general_6r(chain, T)
+        real, conclusive = _homotopy_real(reduced_system(a, alpha, d, T, rng, L), rng)
+        got = _angles(real)
+        if not conclusive:
+            real90, _ = _homotopy_real(reduced_system(a, alpha, d, T, rng, L90), rng, np.pi / 2)
+            for r in _angles(real90):  # merged: the same solution in both charts is one
+                if not any(np.abs(np.angle(np.exp(1j * (np.array(r) - np.array(g))))).max() <= 1e-5 for g in got):
+                    got.add(r)
+        return len(got), len(_angles(s[2:5] for s in sols))
+
+    rng = np.random.default_rng(6)
+    cases = []
+    for k in range(200):
+        a, alpha, d = random_arm(rng)
+        L = reduced_left(a, alpha, d, np.random.default_rng(1000 + k))
+        L90 = reduced_left(a, alpha, d, np.random.default_rng(5000 + k), np.pi / 2)
+        for j in range(50):
+            cases.append((a, alpha, d, rng.uniform(-np.pi, np.pi, 6), L, L90, 100 * k + j))
+    with ThreadPoolExecutor(2) as pool:
+        results = list(pool.map(one_pose, cases))
+    assert len(results) == 10_000
+    bad = [(i, r) for i, r in enumerate(results) if r[0] != r[1]]
+    assert not bad, bad[:5]
 
 
 def test_closed_form_arms_go_through_the_closed_form_solver():

@@ -177,6 +177,29 @@ def test_homotopy_finds_known_roots(n, degree):
         assert np.min(np.linalg.norm(h.solutions - r, axis=1)) <= 1e-9 * (1 + np.linalg.norm(r))
 
 
+def test_product_start_follows_the_degree_in_each_variable():
+    """A random multilinear system (degree 1 in each of 3 variables): total degree 27 paths, the
+    product start system permanent(ones) = 3! = 6 paths, and both find the same 6 solutions (the
+    multihomogeneous Bezout number of such a system); with known roots as above, the product start
+    on (degree 2 per variable and in total) gives the same roots as the total degree."""
+    rng = np.random.default_rng(31)
+    exps = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)])
+    system = [(rng.normal(size=8), exps) for _ in range(3)]
+    tot = poly.solve_homotopy(system)
+    prod = poly.solve_homotopy(system, start="product")
+    assert len(tot.ends) == 27 and len(prod.ends) == 6 and np.all(prod.ends == 0)
+    assert len(tot.solutions) == len(prod.solutions) == 6
+    for x in prod.solutions:
+        assert np.min(np.linalg.norm(tot.solutions - x, axis=1)) <= 1e-9 * (1 + np.linalg.norm(x))
+    system, roots = _linear_product_system(np.random.default_rng(32), 2, 2)
+    h = poly.solve_homotopy(system, start="product")  # degree 2 in each variable: 2! * 2 * 2 = 8
+    assert len(h.ends) == 8 and len(h.solutions) == len(roots)
+    for r in roots:
+        assert np.min(np.linalg.norm(h.solutions - r, axis=1)) <= 1e-9 * (1 + np.linalg.norm(r))
+    with pytest.raises(ValueError, match="start"):
+        poly.solve_homotopy(system, start="linear")
+
+
 def test_homotopy_solutions_at_infinity_and_bad_input():
     # x^2 - y = 0, x^2 + y - 2 = 0: x = +-1, y = 1; total degree 4, so two paths go to infinity
     # (where the leading forms x^2 and x^2 share the root x = 0: a double point at infinity).

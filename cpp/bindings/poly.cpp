@@ -90,7 +90,7 @@ void bind_poly(py::module_& m) {
   m.def(
       "solve_homotopy",
       [](const std::vector<std::pair<py::handle, py::handle>>& system, std::uint64_t seed, double tol,
-         double infinity_tol) {
+         double infinity_tol, const std::string& start) {
         std::vector<poly::Polynomial> F;
         const py::ssize_t n = static_cast<py::ssize_t>(system.size());
         for (py::ssize_t i = 0; i < n; ++i) {
@@ -109,6 +109,9 @@ void bind_poly(py::module_& m) {
           F.push_back(std::move(f));
         }
         poly::HomotopyOptions opt;
+        if (start == "total_degree") opt.start = poly::HomotopyStart::TotalDegree;
+        else if (start == "product") opt.start = poly::HomotopyStart::Product;
+        else throw py::value_error("start must be 'total_degree' or 'product', got '" + start + "'");
         opt.seed = seed;
         opt.tol = tol;
         opt.infinity_tol = infinity_tol;
@@ -121,8 +124,9 @@ void bind_poly(py::module_& m) {
         for (const poly::PathEnd e : r.ends) ends.push_back(static_cast<int>(e));
         return py::make_tuple(Eigen::MatrixXcd(r.solutions.transpose()), ends, r.residuals, r.steps);
       },
-      arg("system"), arg("seed") = 1, arg("tol") = 1e-10, arg("infinity_tol") = 1e-8,
-      "Total-degree homotopy: (endpoints (paths, n), ends (0 finite, 1 infinity, 2 failed), residuals, steps).");
+      arg("system"), arg("seed") = 1, arg("tol") = 1e-10, arg("infinity_tol") = 1e-8, arg("start") = "total_degree",
+      "Homotopy from a total-degree or product start system: (endpoints (paths, n), ends (0 finite, 1 infinity, "
+      "2 failed), residuals, steps).");
 }
 
 }  // namespace screwkit::bind

@@ -141,14 +141,18 @@ class HomotopySolutions(NamedTuple):
 
 
 def solve_homotopy(system: Sequence, seed: int = 1, tol: float = 1e-10, merge_tol: float = 1e-8,
-                   infinity_tol: float = 1e-8) -> HomotopySolutions:
+                   infinity_tol: float = 1e-8, start: str = "total_degree") -> HomotopySolutions:
     """All isolated solutions of a square system [(coefficients, exponents), ...] (n equations in n
-    variables) by a total-degree homotopy; finite endpoints closer than merge_tol (relative) are one
-    solution (a multiple root ends several paths). An endpoint with |x0| / |X| <= infinity_tol in
-    the projective patch is at infinity: finite solutions larger than about 1 / infinity_tol (scale
-    the variables) are reported there. Paths ending on singular solution sets may fail (ends == 2)."""
+    variables) by homotopy continuation from a start system: "total_degree" (x_i^d_i - 1, prod d_i
+    paths) or "product" (prod_j prod_m (x_j - r_ijm) with d_ij = the degree of equation i in x_j:
+    as many paths as the permanent of d, far fewer for systems of low degree in each variable, e.g.
+    3 equations of degree 2 in each of 3 variables: 48 paths instead of 216). Finite endpoints
+    closer than merge_tol (relative) are one solution (a multiple root ends several paths). An
+    endpoint with |x0| / |X| <= infinity_tol in the projective patch is at infinity: finite solutions
+    larger than about 1 / infinity_tol (scale the variables) are reported there. Paths ending on
+    singular solution sets may fail (ends == 2)."""
     sysl = [(np.asarray(c, dtype=complex).ravel(), np.asarray(e, dtype=float)) for c, e in system]
-    X, ends, res, steps = _poly.solve_homotopy(sysl, seed, tol, infinity_tol)
+    X, ends, res, steps = _poly.solve_homotopy(sysl, seed, tol, infinity_tol, start)
     ends = np.asarray(ends, dtype=np.int8)
     sols = []
     for x in X[ends == 0]:

@@ -201,6 +201,7 @@ struct PivotOrder {
 struct Reduced {
   double g0[6][9], g3[6][9];  // [Ca | Cb Cc] and [Cc | Ca Cb]: pivot rows become [U | T]
   double S[6][6];             // the reduced equations: U above the diagonal, L's multipliers below
+  double inv0[3], inv3[3], invS[6];  // the pivots' reciprocals (a zero pivot taken as 1e-30)
   PivotOrder order;
   double det;
 
@@ -217,7 +218,7 @@ struct Reduced {
   }
 
   /// Eliminates the first three columns; returns the pivots' product.
-  static double eliminate3(double (&g)[6][9], int (&r)[6], double& sign) {
+  static double eliminate3(double (&g)[6][9], int (&r)[6], double& sign, double (&inv_pivot)[3]) {
     double d = 1.0;
 #pragma GCC unroll 3
     for (int k = 0; k < 3; ++k) {
@@ -225,8 +226,9 @@ struct Reduced {
       double pk[9];  // a copy: the compiler then knows that the row updates leave it alone
       for (int j = 0; j < 9; ++j) pk[j] = g[r[k]][j];
       d *= pk[k];
+      inv_pivot[k] = 1e30;
       if (pk[k] == 0.0) continue;
-      const double inv = 1.0 / pk[k];
+      const double inv = inv_pivot[k] = 1.0 / pk[k];
       for (int i = k + 1; i < 6; ++i) {
         double* gi = g[r[i]];
         const double f = gi[k] * inv;
@@ -246,7 +248,7 @@ struct Reduced {
         g3[i][j] = c0[9 * i + jj] + c * c1[9 * i + jj] + s * c2[9 * i + jj];
       }
     const int *r0 = order.r0, *r3 = order.r3, *rS = order.rS;
-    double d = eliminate3(g0, order.r0, order.sign) * eliminate3(g3, order.r3, order.sign);
+    double d = eliminate3(g0, order.r0, order.sign, inv0) * eliminate3(g3, order.r3, order.sign, inv3);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 6; ++j) S[i][j] = g0[r0[i + 3]][j + 3], S[i + 3][j] = g3[r3[i + 3]][j + 3];
 #pragma GCC unroll 6
@@ -256,6 +258,7 @@ struct Reduced {
       for (int j = 0; j < 6; ++j) pk[j] = S[rS[k]][j];
       d *= pk[k];
       const double inv = pk[k] != 0.0 ? 1.0 / pk[k] : 0.0;
+      invS[k] = pk[k] != 0.0 ? inv : 1e30;
       for (int i = k + 1; i < 6; ++i) {
         double* si = S[rS[i]];
         const double f = si[k] * inv;
@@ -266,8 +269,8 @@ struct Reduced {
     det = order.sign * d;
   }
 
-  /// m from S⁻¹ b (inverse iteration: the null vector when M is singular; a zero pivot taken as
-  /// 1e-30), then u0 = −U0⁻¹ T0 w and u3 likewise.
+  /// m from S⁻¹ b (inverse iteration: the null vector when M is singular), then u0 = −U0⁻¹ T0 w
+  /// and u3 likewise.
   Vec12 null_vector(const double* b) const {
     double w[6];
     for (int k = 0; k < 6; ++k) {  // L y = P b
@@ -278,20 +281,21 @@ struct Reduced {
     for (int k = 5; k >= 0; --k) {
       const double* sk = S[order.rS[k]];
       for (int j = k + 1; j < 6; ++j) w[k] -= sk[j] * w[j];
-      w[k] /= sk[k] != 0.0 ? sk[k] : 1e-30;
+      w[k] *= invS[k];
     }
     Vec12 m;
     for (int j = 0; j < 6; ++j) m[3 + j] = w[j];
     for (int side = 0; side < 2; ++side) {
       const double(&g)[6][9] = side == 0 ? g0 : g3;
       const int* r = side == 0 ? order.r0 : order.r3;
+      const double* inv = side == 0 ? inv0 : inv3;
       double u[3];
       for (int k = 2; k >= 0; --k) {
         const double* gk = g[r[k]];
         double t = 0.0;
         for (int j = 0; j < 6; ++j) t -= gk[3 + j] * w[j];
         for (int j = k + 1; j < 3; ++j) t -= gk[j] * u[j];
-        u[k] = t / (gk[k] != 0.0 ? gk[k] : 1e-30);
+        u[k] = t * inv[k];
       }
       for (int k = 0; k < 3; ++k) m[side == 0 ? k : 9 + k] = u[k];
     }

@@ -1,6 +1,5 @@
 #include "newton.hpp"
 
-#include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
@@ -15,10 +14,44 @@ namespace {
 void small_cos_sin(double d, double& c, double& s) noexcept {
   if (std::abs(d) < 1e-3) {
     const double d2 = d * d;
-    c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0), s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+    c = 1.0 - 0.5 * d2 * (1.0 - d2 * (1.0 / 12)), s = d * (1.0 - d2 * (1.0 / 6) * (1.0 - d2 * (1.0 / 20)));
   } else {
     c = std::cos(d), s = std::sin(d);
   }
+}
+
+/// x with J x = b (6 × 6): Gaussian elimination with partial pivoting on [J | b], column-major as
+/// J is, rows exchanged through an index; a zero pivot is taken as 1e-300 (a singular J gives a
+/// huge step, which the error test then rejects).
+Eigen::Matrix<double, 6, 1> solve6(const Jacobian& J, const Twist& b) noexcept {
+  double a[7][6];  // a[column][row]
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 6; ++i) a[j][i] = J(i, j);
+  for (int i = 0; i < 6; ++i) a[6][i] = b[i];
+  int r[6] = {0, 1, 2, 3, 4, 5};
+  double inv[6];
+#pragma GCC unroll 6
+  for (int k = 0; k < 6; ++k) {
+    int p = k;
+    for (int i = k + 1; i < 6; ++i)
+      if (std::abs(a[k][r[i]]) > std::abs(a[k][r[p]])) p = i;
+    std::swap(r[k], r[p]);
+    const double pk = a[k][r[k]];
+    inv[k] = pk != 0.0 ? 1.0 / pk : 1e300;
+    double f[6];
+    for (int i = k + 1; i < 6; ++i) f[i] = a[k][r[i]] * inv[k];
+    for (int j = k + 1; j < 7; ++j) {
+      const double pj = a[j][r[k]];
+      for (int i = k + 1; i < 6; ++i) a[j][r[i]] -= f[i] * pj;
+    }
+  }
+  Eigen::Matrix<double, 6, 1> x;
+  for (int k = 5; k >= 0; --k) {
+    double t = a[6][r[k]];
+    for (int j = k + 1; j < 6; ++j) t -= a[j][r[k]] * x[j];
+    x[k] = t * inv[k];
+  }
+  return x;
 }
 
 }  // namespace
@@ -57,8 +90,7 @@ bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, doubl
     V << dw, dp - dw.cross(Vec3(F.topRightCorner<3, 1>()));
     Eigen::Matrix<double, 6, 1> dq = Eigen::Matrix<double, 6, 1>::Zero();
     if (fixed < 0) {
-      const Eigen::Matrix<double, 6, 6> Js = *Jp;
-      dq = Js.partialPivLu().solve(V);
+      dq = solve6(*Jp, V);
     } else {
       Eigen::Matrix<double, 6, 5> Jr;
       for (int j = 0, k = 0; j < 6; ++j)

@@ -67,8 +67,10 @@ void trig_eval(const double* a, const double* b, int n, double t, double* v) noe
   const double jr = std::nearbyint(t / h), d = t - jr * h, d2 = d * d;
   const int j = static_cast<int>(jr) & (kTrigGrid - 1);  // two's complement: negative j wraps too
   // errors below |δ|¹¹/11! and |δ|¹²/12! (< 1e-25)
-  const double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-  const double cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+  // (products with the reciprocals: no divisions on the critical path)
+  const double sd = d * (1.0 - d2 * (1.0 / 6) * (1.0 - d2 * (1.0 / 20) * (1.0 - d2 * (1.0 / 42) * (1.0 - d2 * (1.0 / 72)))));
+  const double cd =
+      1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12) * (1.0 - d2 * (1.0 / 30) * (1.0 - d2 * (1.0 / 56) * (1.0 - d2 * (1.0 / 90)))));
   const double c1 = tab.c[0][j] * cd - tab.s[0][j] * sd, s1 = tab.s[0][j] * cd + tab.c[0][j] * sd;
   double ck = 1.0, sk = 0.0, p = a[0], dp = 0.0, dd = 0.0;
   for (int k = 1; k <= n; ++k) {
