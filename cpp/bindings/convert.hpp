@@ -92,5 +92,6 @@ void bind_lie(py::module_& m);
 void bind_kinematics(py::module_& m);
 void bind_ik(py::module_& m);
 void bind_poly(py::module_& m);
+void bind_motion(py::module_& m);
 
 }  // namespace screwkit::bind

@@ -9,4 +9,6 @@ PYBIND11_MODULE(_core, m) {
   screwkit::bind::bind_ik(ik);
   auto poly = m.def_submodule("poly", "resultants, matrix-polynomial eigenvalues, homotopy continuation");
   screwkit::bind::bind_poly(poly);
+  auto motion = m.def_submodule("motion", "space curves and interpolated rigid-body motions");
+  screwkit::bind::bind_motion(motion);
 }

@@ -3,3 +3,4 @@
 
 #include "screwkit/kinematics.hpp"
 #include "screwkit/lie.hpp"
+#include "screwkit/motion.hpp"

@@ -1,0 +1,144 @@
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "convert.hpp"
+#include "screwkit/motion/curve.hpp"
+#include "screwkit/motion/frames.hpp"
+
+namespace screwkit::bind {
+
+using py::arg;
+
+namespace {
+
+/// (m, 5, 3): p, ṗ, p̈, p⃛, p⁗ at each t (the GIL released while evaluating).
+py::array_t<double> jets(const motion::Curve& c, const py::handle& ts_obj) {
+  const Array ts = checked(ts_obj, "ts", {-1});
+  const py::ssize_t m = ts.shape(0);
+  py::array_t<double> out({m, py::ssize_t(5), py::ssize_t(3)});
+  double* o = out.mutable_data();
+  const double* t = ts.data();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t k = 0; k < m; ++k) {
+      const motion::CurveJet j = c.jet(t[k]);
+      const Vec3* v[5] = {&j.p, &j.d1, &j.d2, &j.d3, &j.d4};
+      for (int r = 0; r < 5; ++r)
+        for (int i = 0; i < 3; ++i) o[15 * k + 3 * r + i] = (*v[r])[i];
+    }
+  }
+  return out;
+}
+
+/// (m, 3): v, κ, τ at each t.
+py::array_t<double> frenet(const motion::Curve& c, const py::handle& ts_obj) {
+  const Array ts = checked(ts_obj, "ts", {-1});
+  const py::ssize_t m = ts.shape(0);
+  py::array_t<double> out({m, py::ssize_t(3)});
+  double* o = out.mutable_data();
+  for (py::ssize_t k = 0; k < m; ++k) {
+    const motion::FrenetScalars f = motion::frenet_scalars(c.jet(ts.data()[k]));
+    o[3 * k] = f.v, o[3 * k + 1] = f.kappa, o[3 * k + 2] = f.tau;
+  }
+  return out;
+}
+
+/// (poses (m, 4, 4), twists (m, 6), twist derivatives (m, 6)) of a motion at each t.
+template <class Motion>
+py::tuple samples(const Motion& mo, const py::handle& ts_obj) {
+  const Array ts = checked(ts_obj, "ts", {-1});
+  const py::ssize_t m = ts.shape(0);
+  py::array_t<double> G({m, py::ssize_t(4), py::ssize_t(4)}), Q({m, py::ssize_t(6)}), Qd({m, py::ssize_t(6)});
+  for (py::ssize_t k = 0; k < m; ++k) {
+    const motion::MotionSample s = mo.sample(ts.data()[k]);
+    for (int r = 0; r < 4; ++r)
+      for (int col = 0; col < 4; ++col) G.mutable_data()[16 * k + 4 * r + col] = s.g(r, col);
+    for (int i = 0; i < 6; ++i) Q.mutable_data()[6 * k + i] = s.q[i], Qd.mutable_data()[6 * k + i] = s.q_dot[i];
+  }
+  return py::make_tuple(G, Q, Qd);
+}
+
+}  // namespace
+
+void bind_motion(py::module_& m) {
+  py::class_<motion::Curve>(m, "Curve", "A parametrised space curve p(t) on [t_begin, t_end].")
+      .def_property_readonly("t_begin", &motion::Curve::t_begin)
+      .def_property_readonly("t_end", &motion::Curve::t_end)
+      .def("jets", &jets, arg("ts"), "(m, 5, 3): p and its first four derivatives at each t.")
+      .def("frenet_scalars", &frenet, arg("ts"),
+           "(m, 3): arc-length speed v = |p'|, curvature k = |p' x p''| / v^3, torsion t = (p' x p'').p''' / |p' x p''|^2 "
+           "(0 where p' x p'' = 0).");
+  py::class_<motion::PiecewisePolynomial, motion::Curve>(m, "PiecewisePolynomial",
+                                                         "p(t) = sum_i c_ki (t - b_k)^i on [b_k, b_k+1].")
+      .def(py::init([](const py::handle& breaks, const py::handle& coeffs) {
+             const Array b = checked(breaks, "breaks", {-1});
+             const Array c = checked(coeffs, "coeffs", {b.shape(0) - 1, 3, -1});
+             std::vector<motion::PiecewisePolynomial::Coeffs> blocks;
+             const py::ssize_t n = c.shape(2);
+             for (py::ssize_t k = 0; k < c.shape(0); ++k) {
+               motion::PiecewisePolynomial::Coeffs B(3, n);
+               for (int i = 0; i < 3; ++i)
+                 for (py::ssize_t j = 0; j < n; ++j) B(i, j) = c.data()[(k * 3 + i) * n + j];
+               blocks.push_back(B);
+             }
+             return motion::PiecewisePolynomial(std::vector<double>(b.data(), b.data() + b.shape(0)), blocks);
+           }),
+           arg("breaks"), arg("coeffs"))
+      .def_property_readonly("breaks", [](const motion::PiecewisePolynomial& p) { return p.breaks(); })
+      .def_property_readonly("coeffs", [](const motion::PiecewisePolynomial& p) {
+        const auto& C = p.coeffs();
+        const py::ssize_t n = C.front().cols();
+        py::array_t<double> out({py::ssize_t(C.size()), py::ssize_t(3), n});
+        for (std::size_t k = 0; k < C.size(); ++k)
+          for (int i = 0; i < 3; ++i)
+            for (py::ssize_t j = 0; j < n; ++j)
+              out.mutable_data()[(k * 3 + i) * n + j] = j < C[k].cols() ? C[k](i, j) : 0.0;
+        return out;
+      });
+  m.def(
+      "cubic_spline",
+      [](const py::handle& points, const py::handle& t, const std::string& end, const py::handle& d_begin,
+         const py::handle& d_end) {
+        const Array P = checked(points, "points", {-1, 3});
+        const Array T = checked(t, "t", {P.shape(0)});
+        std::vector<Vec3> pts;
+        for (py::ssize_t k = 0; k < P.shape(0); ++k) pts.emplace_back(P.data()[3 * k], P.data()[3 * k + 1], P.data()[3 * k + 2]);
+        motion::SplineEnd e;
+        if (end == "natural") e = motion::SplineEnd::Natural;
+        else if (end == "clamped") e = motion::SplineEnd::Clamped;
+        else throw py::value_error("end must be 'natural' or 'clamped', got '" + end + "'");
+        const Vec3 d0 = e == motion::SplineEnd::Clamped ? as_vec3(d_begin, "d_begin") : Vec3::Zero();
+        const Vec3 d1 = e == motion::SplineEnd::Clamped ? as_vec3(d_end, "d_end") : Vec3::Zero();
+        return motion::cubic_spline(std::vector<double>(T.data(), T.data() + T.shape(0)), pts, e, d0, d1);
+      },
+      arg("points"), arg("t"), arg("end") = "natural", arg("d_begin") = py::none(), arg("d_end") = py::none(),
+      "The C2 cubic spline through points (m, 3) at parameters t (m,).");
+  py::class_<motion::FrenetMotion>(m, "FrenetMotion", "Frenet-Serret motion R = [t n b] along a curve.")
+      .def(py::init<const motion::Curve&>(), arg("curve"), py::keep_alive<1, 2>())
+      .def("sample", &samples<motion::FrenetMotion>, arg("ts"),
+           "(poses (m, 4, 4), twists [w; v] = g' g^-1 (m, 6), their derivatives (m, 6)); ValueError naming t where "
+           "the curvature is 0.");
+  py::class_<motion::BishopMotion>(m, "BishopMotion", "Bishop (rotation-minimising) motion R = [t n1 n2].")
+      .def(py::init([](const motion::Curve& c, const py::handle& normal0, double tol) {
+             const Vec3 n0 = normal0.is_none() ? motion::default_normal(c, c.t_begin()) : as_vec3(normal0, "normal0");
+             return motion::BishopMotion(c, n0, tol);
+           }),
+           arg("curve"), arg("normal0") = py::none(), arg("tol") = 1e-13, py::keep_alive<1, 2>())
+      .def("sample", &samples<motion::BishopMotion>, arg("ts"),
+           "(poses (m, 4, 4), twists [w; v] = g' g^-1 (m, 6), their derivatives (m, 6)).")
+      .def_property_readonly("knots", &motion::BishopMotion::knots)
+      .def_property_readonly("normals", [](const motion::BishopMotion& b) {
+        py::array_t<double> out({py::ssize_t(b.normals().size()), py::ssize_t(3)});
+        for (std::size_t k = 0; k < b.normals().size(); ++k)
+          for (int i = 0; i < 3; ++i) out.mutable_data()[3 * k + i] = b.normals()[k][i];
+        return out;
+      });
+  py::class_<motion::Helix, motion::Curve>(m, "Helix", "p(t) = (r cos t, r sin t, h t).")
+      .def(py::init<double, double, double, double>(), arg("radius"), arg("pitch"), arg("t_begin"), arg("t_end"))
+      .def_property_readonly("radius", &motion::Helix::radius)
+      .def_property_readonly("pitch", &motion::Helix::pitch);
+}
+
+}  // namespace screwkit::bind

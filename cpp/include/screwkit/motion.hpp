@@ -1,0 +1,5 @@
+// Space curves and interpolated rigid-body motions (Selig & Wu §III–VI).
+#pragma once
+
+#include "screwkit/motion/curve.hpp"
+#include "screwkit/motion/frames.hpp"
