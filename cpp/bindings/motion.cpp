@@ -6,6 +6,7 @@
 #include "convert.hpp"
 #include "screwkit/motion/curve.hpp"
 #include "screwkit/motion/frames.hpp"
+#include "screwkit/motion/path_ik.hpp"
 
 namespace screwkit::bind {
 
@@ -115,12 +116,15 @@ void bind_motion(py::module_& m) {
       },
       arg("points"), arg("t"), arg("end") = "natural", arg("d_begin") = py::none(), arg("d_end") = py::none(),
       "The C2 cubic spline through points (m, 3) at parameters t (m,).");
-  py::class_<motion::FrenetMotion>(m, "FrenetMotion", "Frenet-Serret motion R = [t n b] along a curve.")
+  py::class_<motion::Motion>(m, "Motion", "A rigid motion: sample(ts) -> (poses, twists, twist derivatives).")
+      .def("sample", &samples<motion::Motion>, arg("ts"),
+           "(poses (m, 4, 4), twists [w; v] = g' g^-1 (m, 6), their derivatives (m, 6)).");
+  py::class_<motion::FrenetMotion, motion::Motion>(m, "FrenetMotion", "Frenet-Serret motion R = [t n b] along a curve.")
       .def(py::init<const motion::Curve&>(), arg("curve"), py::keep_alive<1, 2>())
       .def("sample", &samples<motion::FrenetMotion>, arg("ts"),
            "(poses (m, 4, 4), twists [w; v] = g' g^-1 (m, 6), their derivatives (m, 6)); ValueError naming t where "
            "the curvature is 0.");
-  py::class_<motion::BishopMotion>(m, "BishopMotion", "Bishop (rotation-minimising) motion R = [t n1 n2].")
+  py::class_<motion::BishopMotion, motion::Motion>(m, "BishopMotion", "Bishop (rotation-minimising) motion R = [t n1 n2].")
       .def(py::init([](const motion::Curve& c, const py::handle& normal0, double tol) {
              const Vec3 n0 = normal0.is_none() ? motion::default_normal(c, c.t_begin()) : as_vec3(normal0, "normal0");
              return motion::BishopMotion(c, n0, tol);
@@ -135,6 +139,26 @@ void bind_motion(py::module_& m) {
           for (int i = 0; i < 3; ++i) out.mutable_data()[3 * k + i] = b.normals()[k][i];
         return out;
       });
+  m.def(
+      "follow_path",
+      [](const Chain& chain, const motion::Motion& mo, const py::handle& theta0, const py::handle& ts_obj, double rtol,
+         double atol, double min_sigma, double gain) {
+        const Eigen::VectorXd q0 = as_vector(theta0, "theta0", chain.dof());
+        const Array ts = checked(ts_obj, "ts", {-1});
+        motion::PathIKOptions o;
+        o.rtol = rtol, o.atol = atol, o.min_sigma = min_sigma, o.gain = gain;
+        py::array_t<double> out({ts.shape(0), py::ssize_t(chain.dof())});
+        double* dst = out.mutable_data();
+        {
+          py::gil_scoped_release release;
+          motion::follow_path(chain, mo, q0.data(), ts.data(), static_cast<int>(ts.shape(0)), dst, o);
+        }
+        return out;
+      },
+      arg("chain"), arg("motion"), arg("theta0"), arg("ts"), arg("rtol") = 1e-10, arg("atol") = 1e-12,
+      arg("min_sigma") = 1e-4, arg("gain") = 0.0,
+      "Path-following IK (Selig & Wu eq. 24): theta (m, 6) at ts from theta0 at ts[0], theta' = J_s^-1 (q + gain "
+      "log(g T^-1)), Dormand-Prince 5(4).");
   py::class_<motion::Helix, motion::Curve>(m, "Helix", "p(t) = (r cos t, r sin t, h t).")
       .def(py::init<double, double, double, double>(), arg("radius"), arg("pitch"), arg("t_begin"), arg("t_end"))
       .def_property_readonly("radius", &motion::Helix::radius)

@@ -22,8 +22,20 @@ from ._core import motion as _motion
 Curve = _motion.Curve
 PiecewisePolynomial = _motion.PiecewisePolynomial
 Helix = _motion.Helix
+Motion = _motion.Motion
 FrenetMotion = _motion.FrenetMotion
 BishopMotion = _motion.BishopMotion
+
+
+def follow_path(chain, motion, theta0, ts, rtol: float = 1e-10, atol: float = 1e-12, min_sigma: float = 1e-4,
+                gain: float = 0.0):
+    """Path-following inverse kinematics (Selig & Wu section V, eq. 24): joint angles (m, 6) at the
+    increasing times ts, from theta0 at ts[0], integrating theta' = J_s^-1 q(t) (q the motion's
+    velocity screw) by Dormand-Prince 5(4) with error control (rtol, atol); gain > 0 adds the
+    closed-loop term gain * log(g T(theta)^-1), which pulls the end-effector pose T back onto g(t)
+    (the drift decays like exp(-gain t)). ValueError naming t where the smallest singular value of
+    J_s falls below min_sigma (a singularity ahead)."""
+    return _motion.follow_path(chain, motion, theta0, ts, rtol, atol, min_sigma, gain)
 
 
 def cubic_spline(points, t=None, end: str = "natural", d_begin=None, d_end=None) -> PiecewisePolynomial:
@@ -39,4 +51,4 @@ def cubic_spline(points, t=None, end: str = "natural", d_begin=None, d_end=None)
     return _motion.cubic_spline(points, t, end, d_begin, d_end)
 
 
-__all__ = ["Curve", "PiecewisePolynomial", "Helix", "cubic_spline", "FrenetMotion", "BishopMotion"]
+__all__ = ["Curve", "PiecewisePolynomial", "Helix", "cubic_spline", "Motion", "FrenetMotion", "BishopMotion", "follow_path"]

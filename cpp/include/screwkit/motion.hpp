@@ -3,3 +3,4 @@
 
 #include "screwkit/motion/curve.hpp"
 #include "screwkit/motion/frames.hpp"
+#include "screwkit/motion/path_ik.hpp"

@@ -17,14 +17,21 @@ struct MotionSample {
 /// q = (ω, ṗ − ω × p) and q̇ = (ω̇, p̈ − ω̇ × p − ω × ṗ) of the motion (R, p) with angular velocity ω.
 MotionSample screw_sample(const Mat3& R, const CurveJet& j, const Vec3& w, const Vec3& w_dot) noexcept;
 
+/// A rigid motion sampled by its pose, velocity screw and the screw's derivative at t.
+class Motion {
+ public:
+  virtual ~Motion() = default;
+  virtual MotionSample sample(double t) const = 0;
+};
+
 /// Frenet–Serret motion (§III): R = [t n b] (t = ṗ/v, b = ṗ × p̈ / |ṗ × p̈|, n = b × t), Darboux
 /// vector ω = vτ t + vκ b, ω̇ = (vτ)˙ t + (vκ)˙ b. The curve must outlive the motion.
-class FrenetMotion {
+class FrenetMotion : public Motion {
  public:
   explicit FrenetMotion(const Curve& curve) : curve_(curve) {}
   /// Throws std::invalid_argument naming t where the frame is undefined (|ṗ × p̈| ≤ 1e-9 |ṗ| |p̈|:
   /// κ → 0, a straight stretch or an inflection).
-  MotionSample sample(double t) const;
+  MotionSample sample(double t) const override;
 
  private:
   const Curve& curve_;
@@ -35,13 +42,13 @@ class FrenetMotion {
 /// normal n1 is parallel-transported, ṅ1 = −(ṫ · n1) t, by RK4 with steps chosen so that one step
 /// and two half steps agree to `tol` (kept, and the sample at t integrated from the knot before
 /// it), so it is defined through inflection points (κ = 0). The curve must outlive the motion.
-class BishopMotion {
+class BishopMotion : public Motion {
  public:
   /// n1 at t_begin: `normal0` made perpendicular to t and unit. Throws std::invalid_argument when
   /// normal0 is not finite or parallel to t, or where the curve is not regular (ṗ = 0).
   BishopMotion(const Curve& curve, const Vec3& normal0, double tol = 1e-13);
   /// Throws std::invalid_argument for t outside [t_begin, t_end].
-  MotionSample sample(double t) const;
+  MotionSample sample(double t) const override;
   /// The integration knots and n1 there (for inspection).
   const std::vector<double>& knots() const noexcept { return knots_; }
   const std::vector<Vec3>& normals() const noexcept { return normals_; }

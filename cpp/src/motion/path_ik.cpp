@@ -1,0 +1,84 @@
+#include "screwkit/motion/path_ik.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "screwkit/lie/se3.hpp"
+
+namespace screwkit::motion {
+
+namespace {
+
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
+
+/// θ̇ at (t, θ): J_s⁻¹ (q + gain · e), e = log(g T(θ)⁻¹) the space twist from T(θ) to g(t).
+Vec rates(const Chain& chain, const Motion& motion, double t, const Vec& theta, const PathIKOptions& o) {
+  const MotionSample s = motion.sample(t);
+  Mat4 T;
+  const Jacobian J = chain.jacobian_space(theta, T);
+  const Eigen::Matrix<double, 6, 6> Js = J;
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(Js);
+  if (svd.singularValues()[5] < o.min_sigma)
+    throw std::invalid_argument("follow_path: near a singularity at t = " + std::to_string(t) +
+                                " (smallest singular value of J_s " + std::to_string(svd.singularValues()[5]) +
+                                " < min_sigma)");
+  Twist V = s.q;
+  if (o.gain > 0.0) V += o.gain * lie::log_se3(s.g * lie::inverse_se3(T));
+  return Js.partialPivLu().solve(V);
+}
+
+}  // namespace
+
+void follow_path(const Chain& chain, const Motion& motion, const double* theta0, const double* ts, int m,
+                 double* out, const PathIKOptions& o) {
+  const int n = chain.dof();
+  if (n != 6) throw std::invalid_argument("follow_path: the chain must have 6 joints (J_s square)");
+  for (int k = 1; k < m; ++k)
+    if (!(ts[k] >= ts[k - 1])) throw std::invalid_argument("follow_path: the times must be increasing");
+  Vec theta = Eigen::Map<const Eigen::VectorXd>(theta0, n);
+  if (!theta.allFinite()) throw std::invalid_argument("follow_path: theta0 must be finite");
+  // Dormand–Prince 5(4) tableau
+  static constexpr double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
+  static constexpr double a[7][6] = {{0, 0, 0, 0, 0, 0},
+                                     {1.0 / 5, 0, 0, 0, 0, 0},
+                                     {3.0 / 40, 9.0 / 40, 0, 0, 0, 0},
+                                     {44.0 / 45, -56.0 / 15, 32.0 / 9, 0, 0, 0},
+                                     {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729, 0, 0},
+                                     {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656, 0},
+                                     {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
+  static constexpr double e[7] = {71.0 / 57600, 0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525,
+                                  -1.0 / 40};  // 5th- minus 4th-order weights
+  double t = m > 0 ? ts[0] : 0.0, h = 1e-3;
+  int steps = 0;
+  for (int k = 0; k < m; ++k) {
+    while (t < ts[k]) {
+      if (++steps > o.max_steps) throw std::invalid_argument("follow_path: too many steps before t = " + std::to_string(ts[k]));
+      h = std::min(h, ts[k] - t);
+      Vec K[7];
+      K[0] = rates(chain, motion, t, theta, o);
+      for (int s = 1; s < 7; ++s) {
+        Vec y = theta;
+        for (int r = 0; r < s; ++r) y += h * a[s][r] * K[r];
+        K[s] = rates(chain, motion, t + c[s] * h, y, o);
+      }
+      Vec next = theta, err = Vec::Zero(n);
+      for (int r = 0; r < 7; ++r) next += h * a[6][r] * K[r], err += h * e[r] * K[r];
+      double ratio = 0.0;
+      for (int i = 0; i < n; ++i) ratio = std::max(ratio, std::abs(err[i]) / (o.atol + o.rtol * std::abs(next[i])));
+      if (ratio <= 1.0) {
+        t = (h == ts[k] - t) ? ts[k] : t + h;
+        theta = next;
+      } else if (h < 1e-14 * (1.0 + std::abs(t))) {
+        throw std::invalid_argument("follow_path: the step size underflowed at t = " + std::to_string(t));
+      }
+      h *= std::clamp(0.9 * std::pow(std::max(ratio, 1e-300), -0.2), 0.2, 5.0);
+    }
+    for (int i = 0; i < n; ++i) out[n * k + i] = theta[i];
+  }
+}
+
+}  // namespace screwkit::motion
