@@ -7,6 +7,7 @@
 #include "screwkit/motion/curve.hpp"
 #include "screwkit/motion/frames.hpp"
 #include "screwkit/motion/path_ik.hpp"
+#include "screwkit/motion/projection.hpp"
 
 namespace screwkit::bind {
 
@@ -59,6 +60,21 @@ py::tuple samples(const Motion& mo, const py::handle& ts_obj) {
     for (int i = 0; i < 6; ++i) Q.mutable_data()[6 * k + i] = s.q[i], Qd.mutable_data()[6 * k + i] = s.q_dot[i];
   }
   return py::make_tuple(G, Q, Qd);
+}
+
+motion::Basis as_basis(const std::string& b) {
+  if (b == "bernstein") return motion::Basis::Bernstein;
+  if (b == "bspline") return motion::Basis::BSpline;
+  if (b == "lagrange") return motion::Basis::Lagrange;
+  throw py::value_error("basis must be 'bernstein', 'bspline' or 'lagrange', got '" + b + "'");
+}
+
+std::vector<Mat4> as_poses(const py::handle& obj) {
+  const Array P = checked(obj, "poses", {-1, 4, 4});
+  std::vector<Mat4> out;
+  for (py::ssize_t k = 0; k < P.shape(0); ++k)
+    out.push_back(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(P.data() + 16 * k));
+  return out;
 }
 
 }  // namespace
@@ -159,6 +175,25 @@ void bind_motion(py::module_& m) {
       arg("min_sigma") = 1e-4, arg("gain") = 0.0,
       "Path-following IK (Selig & Wu eq. 24): theta (m, 6) at ts from theta0 at ts[0], theta' = J_s^-1 (q + gain "
       "log(g T^-1)), Dormand-Prince 5(4).");
+  py::class_<motion::ProjectedMotion, motion::Motion>(
+      m, "ProjectedMotion",
+      "Projection interpolation (Selig & Wu VI), t in [0, 1]: Belta-Kumar R = polar(M W), d = T; from_points: "
+      "Hofer-Pottmann-Ravani's least-squares fit of interpolated body points.")
+      .def(py::init([](const py::handle& poses, const std::string& basis, const py::handle& W) {
+             return motion::ProjectedMotion(as_poses(poses), as_basis(basis), W.is_none() ? Mat3::Identity() : as_mat3(W, "W"));
+           }),
+           arg("poses"), arg("basis") = "bernstein", arg("W") = py::none())
+      .def_static(
+          "from_points",
+          [](const py::handle& poses, const std::string& basis, const py::handle& points) {
+            const Array A = checked(points, "points", {-1, 3});
+            std::vector<Vec3> pts;
+            for (py::ssize_t k = 0; k < A.shape(0); ++k) pts.emplace_back(A.data()[3 * k], A.data()[3 * k + 1], A.data()[3 * k + 2]);
+            return motion::ProjectedMotion::from_points(as_poses(poses), as_basis(basis), pts);
+          },
+          arg("poses"), arg("basis"), arg("points"))
+      .def_property_readonly("W", [](const motion::ProjectedMotion& p) { return Mat3(p.W()); })
+      .def_property_readonly("centre", [](const motion::ProjectedMotion& p) { return Vec3(p.centre()); });
   py::class_<motion::Helix, motion::Curve>(m, "Helix", "p(t) = (r cos t, r sin t, h t).")
       .def(py::init<double, double, double, double>(), arg("radius"), arg("pitch"), arg("t_begin"), arg("t_end"))
       .def_property_readonly("radius", &motion::Helix::radius)

@@ -23,6 +23,7 @@ Curve = _motion.Curve
 PiecewisePolynomial = _motion.PiecewisePolynomial
 Helix = _motion.Helix
 Motion = _motion.Motion
+ProjectedMotion = _motion.ProjectedMotion
 FrenetMotion = _motion.FrenetMotion
 BishopMotion = _motion.BishopMotion
 
@@ -51,4 +52,4 @@ def cubic_spline(points, t=None, end: str = "natural", d_begin=None, d_end=None)
     return _motion.cubic_spline(points, t, end, d_begin, d_end)
 
 
-__all__ = ["Curve", "PiecewisePolynomial", "Helix", "cubic_spline", "Motion", "FrenetMotion", "BishopMotion", "follow_path"]
+__all__ = ["Curve", "PiecewisePolynomial", "Helix", "cubic_spline", "Motion", "ProjectedMotion", "FrenetMotion", "BishopMotion", "follow_path"]

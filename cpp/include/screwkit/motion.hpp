@@ -4,3 +4,4 @@
 #include "screwkit/motion/curve.hpp"
 #include "screwkit/motion/frames.hpp"
 #include "screwkit/motion/path_ik.hpp"
+#include "screwkit/motion/projection.hpp"
