@@ -37,3 +37,13 @@ AK_DIMENSIONS = [
     ("aydin_kucuk_rrr", dict(h=0.45, l1=0.30, l2=0.25, l3=0.30)),
     ("aydin_kucuk_rrr", dict(h=0.3, l1=0.4, l2=0.1, l3=0.55)),
 ]
+
+
+def fd_twists(pose_at, ts, e=1e-6):
+    """[w; v] of the space twist g' g^-1 from central differences of the poses pose_at(ts) (m, 4, 4)."""
+    G, Gp, Gm = pose_at(ts), pose_at(ts + e), pose_at(ts - e)
+    out = []
+    for g, gp, gm in zip(G, Gp, Gm):
+        X = (gp - gm) / (2 * e) @ np.linalg.inv(g)
+        out.append(np.concatenate([[X[2, 1], X[0, 2], X[1, 0]], X[:3, 3]]))
+    return np.array(out)

@@ -7,17 +7,12 @@ its frame continuous through inflection points (constant n2 on a planar curve), 
 import numpy as np
 import pytest
 
+from reference import fd_twists
 from screwkit import motion
 
 
 def _fd_twists(M, ts, e=1e-5):
-    """[w; v] of g' g^-1 from central differences of the poses of the motion M."""
-    G, Gp, Gm = (M.sample(x)[0] for x in (ts, ts + e, ts - e))
-    out = []
-    for g, gp, gm in zip(G, Gp, Gm):
-        X = (gp - gm) / (2 * e) @ np.linalg.inv(g)
-        out.append(np.concatenate([[X[2, 1], X[0, 2], X[1, 0]], X[:3, 3]]))
-    return np.array(out)
+    return fd_twists(lambda x: M.sample(x)[0], ts, e)
 
 
 def _check_frames(G):

@@ -1,6 +1,7 @@
-"""Path-following inverse kinematics (Selig & Wu section V, eq. 24): a PUMA 560 along a Bishop
-motion on a cubic spline, from each of its 8 closed-form branches, matches closed-form IK at 100
-sample times to 1e-6 rad open loop and 1e-9 with the closed-loop correction; a path out of reach
+"""Path-following inverse kinematics (Selig & Wu section V, eq. 24 and the second-order form
+26-28): a PUMA 560 along a Bishop motion on a cubic spline, from each of its 8 closed-form
+branches, matches closed-form IK at 100 sample times to 1e-6 rad open loop (both forms) and 1e-9
+with the closed-loop correction; a path out of reach
 stops with an error naming the time where the Jacobian becomes singular."""
 
 import numpy as np
@@ -27,9 +28,11 @@ def test_path_ik_matches_closed_form_ik_on_every_branch():
     for s0 in starts:
         open_loop = motion.follow_path(chain, B, s0, ts)
         closed = motion.follow_path(chain, B, s0, ts, gain=20.0, rtol=1e-12)
+        second = motion.follow_path(chain, B, s0, ts, order=2)  # eq. (26)-(28), from theta' = W q
         np.testing.assert_array_equal(open_loop[0], s0)
         assert max(_nearest(chain, th, T) for th, T in zip(open_loop, G)) <= 1e-6
         assert max(_nearest(chain, th, T) for th, T in zip(closed, G)) <= 1e-9
+        assert max(_nearest(chain, th, T) for th, T in zip(second, G)) <= 1e-6
         # and fk follows the motion
         assert max(np.abs(chain.fk(th) - T).max() for th, T in zip(closed, G)) <= 1e-9
 
@@ -46,3 +49,5 @@ def test_path_out_of_reach_stops_at_the_singularity():
         motion.follow_path(chain, B, s0, [1.0, 0.5])
     with pytest.raises(ValueError):
         motion.follow_path(chain, B, s0[:5], [0.0, 1.0])
+    with pytest.raises(ValueError, match="order"):
+        motion.follow_path(chain, B, s0, [0.0, 1.0], order=3)

@@ -7,6 +7,7 @@ polar decomposition) equal central finite differences; det M W <= 0 and coplanar
 import numpy as np
 import pytest
 
+from reference import fd_twists
 from screwkit import lie, motion
 
 BASES = ["bernstein", "bspline", "lagrange"]
@@ -17,12 +18,7 @@ def _poses(rng, n, spread=0.6):
 
 
 def _fd_twists(M, ts, e=1e-6):
-    G, Gp, Gm = (M.sample(x)[0] for x in (ts, ts + e, ts - e))
-    out = []
-    for g, gp, gm in zip(G, Gp, Gm):
-        X = (gp - gm) / (2 * e) @ np.linalg.inv(g)
-        out.append(np.concatenate([[X[2, 1], X[0, 2], X[1, 0]], X[:3, 3]]))
-    return np.array(out)
+    return fd_twists(lambda x: M.sample(x)[0], ts, e)
 
 
 @pytest.mark.parametrize("basis", BASES)

@@ -158,11 +158,11 @@ void bind_motion(py::module_& m) {
   m.def(
       "follow_path",
       [](const Chain& chain, const motion::Motion& mo, const py::handle& theta0, const py::handle& ts_obj, double rtol,
-         double atol, double min_sigma, double gain) {
+         double atol, double min_sigma, double gain, int order) {
         const Eigen::VectorXd q0 = as_vector(theta0, "theta0", chain.dof());
         const Array ts = checked(ts_obj, "ts", {-1});
         motion::PathIKOptions o;
-        o.rtol = rtol, o.atol = atol, o.min_sigma = min_sigma, o.gain = gain;
+        o.rtol = rtol, o.atol = atol, o.min_sigma = min_sigma, o.gain = gain, o.order = order;
         py::array_t<double> out({ts.shape(0), py::ssize_t(chain.dof())});
         double* dst = out.mutable_data();
         {
@@ -172,7 +172,7 @@ void bind_motion(py::module_& m) {
         return out;
       },
       arg("chain"), arg("motion"), arg("theta0"), arg("ts"), arg("rtol") = 1e-10, arg("atol") = 1e-12,
-      arg("min_sigma") = 1e-4, arg("gain") = 0.0,
+      arg("min_sigma") = 1e-4, arg("gain") = 0.0, arg("order") = 1,
       "Path-following IK (Selig & Wu eq. 24): theta (m, 6) at ts from theta0 at ts[0], theta' = J_s^-1 (q + gain "
       "log(g T^-1)), Dormand-Prince 5(4).");
   py::class_<motion::ProjectedMotion, motion::Motion>(

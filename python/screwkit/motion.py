@@ -29,14 +29,17 @@ BishopMotion = _motion.BishopMotion
 
 
 def follow_path(chain, motion, theta0, ts, rtol: float = 1e-10, atol: float = 1e-12, min_sigma: float = 1e-4,
-                gain: float = 0.0):
+                gain: float = 0.0, order: int = 1):
     """Path-following inverse kinematics (Selig & Wu section V, eq. 24): joint angles (m, 6) at the
     increasing times ts, from theta0 at ts[0], integrating theta' = J_s^-1 q(t) (q the motion's
     velocity screw) by Dormand-Prince 5(4) with error control (rtol, atol); gain > 0 adds the
     closed-loop term gain * log(g T(theta)^-1), which pulls the end-effector pose T back onto g(t)
     (the drift decays like exp(-gain t)). ValueError naming t where the smallest singular value of
-    J_s falls below min_sigma (a singularity ahead)."""
-    return _motion.follow_path(chain, motion, theta0, ts, rtol, atol, min_sigma, gain)
+    J_s falls below min_sigma (a singularity ahead). order=2 integrates the second-order form
+    (eq. 26-28), theta'' = J_s^-1 (q' - J_s' theta') with J_s' theta' from the joint screws' Lie
+    brackets, from theta' = J_s^-1 q at ts[0]; there gain is the lambda of eq. (34), a velocity-level
+    correction lambda (J_s^-1 q - theta')."""
+    return _motion.follow_path(chain, motion, theta0, ts, rtol, atol, min_sigma, gain, order)
 
 
 def cubic_spline(points, t=None, end: str = "natural", d_begin=None, d_end=None) -> PiecewisePolynomial:

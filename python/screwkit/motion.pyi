@@ -56,4 +56,4 @@ class BishopMotion(Motion):
     def normals(self) -> F64: ...
 
 def follow_path(chain: object, motion: Motion, theta0: ArrayLike, ts: ArrayLike, rtol: float = 1e-10,
-                atol: float = 1e-12, min_sigma: float = 1e-4, gain: float = 0.0) -> F64: ...  # (m, 6)
+                atol: float = 1e-12, min_sigma: float = 1e-4, gain: float = 0.0, order: int = 1) -> F64: ...  # (m, 6)

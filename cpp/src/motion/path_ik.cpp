@@ -15,9 +15,12 @@ namespace {
 
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
 
-/// θ̇ at (t, θ): J_s⁻¹ (q + gain · e), e = log(g T(θ)⁻¹) the space twist from T(θ) to g(t).
-Vec rates(const Chain& chain, const Motion& motion, double t, const Vec& theta, const PathIKOptions& o) {
+/// ẏ at (t, y): order 1, y = θ and θ̇ = J_s⁻¹ (q + gain · e), e = log(g T(θ)⁻¹) the space twist
+/// from T(θ) to g(t); order 2, y = (θ, θ̇) and θ̈ = J_s⁻¹ (q̇ − J̇_s θ̇) + gain (J_s⁻¹ q − θ̇).
+Vec rates(const Chain& chain, const Motion& motion, double t, const Vec& y, const PathIKOptions& o) {
+  const int n = chain.dof();
   const MotionSample s = motion.sample(t);
+  const Vec theta = y.head(n);
   Mat4 T;
   const Jacobian J = chain.jacobian_space(theta, T);
   const Eigen::Matrix<double, 6, 6> Js = J;
@@ -26,9 +29,19 @@ Vec rates(const Chain& chain, const Motion& motion, double t, const Vec& theta, 
     throw std::invalid_argument("follow_path: near a singularity at t = " + std::to_string(t) +
                                 " (smallest singular value of J_s " + std::to_string(svd.singularValues()[5]) +
                                 " < min_sigma)");
-  Twist V = s.q;
-  if (o.gain > 0.0) V += o.gain * lie::log_se3(s.g * lie::inverse_se3(T));
-  return Js.partialPivLu().solve(V);
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(Js);
+  if (o.order == 1) {
+    Twist V = s.q;
+    if (o.gain > 0.0) V += o.gain * lie::log_se3(s.g * lie::inverse_se3(T));
+    return lu.solve(V);
+  }
+  const Vec rate = y.tail(n);
+  const Jacobian dJ = chain.screw_rates(theta, rate);  // dS_j/dt = Σ_{i<j} θ̇_i [S_i, S_j]
+  Vec out(2 * n);
+  out.head(n) = rate;
+  out.tail(n) = lu.solve(Twist(s.q_dot - dJ * rate));
+  if (o.gain > 0.0) out.tail(n) += o.gain * (lu.solve(s.q) - rate);
+  return out;
 }
 
 }  // namespace
@@ -39,8 +52,16 @@ void follow_path(const Chain& chain, const Motion& motion, const double* theta0,
   if (n != 6) throw std::invalid_argument("follow_path: the chain must have 6 joints (J_s square)");
   for (int k = 1; k < m; ++k)
     if (!(ts[k] >= ts[k - 1])) throw std::invalid_argument("follow_path: the times must be increasing");
+  if (o.order != 1 && o.order != 2) throw std::invalid_argument("follow_path: order must be 1 or 2");
   Vec theta = Eigen::Map<const Eigen::VectorXd>(theta0, n);
   if (!theta.allFinite()) throw std::invalid_argument("follow_path: theta0 must be finite");
+  if (o.order == 2 && m > 0) {  // the state (θ, θ̇) with θ̇ = J_s⁻¹ q at t_0
+    Mat4 T;
+    const Eigen::Matrix<double, 6, 6> Js = chain.jacobian_space(theta, T);
+    Vec y(2 * n);
+    y.head(n) = theta, y.tail(n) = Js.partialPivLu().solve(motion.sample(ts[0]).q);
+    theta = y;
+  }
   // Dormand–Prince 5(4) tableau
   static constexpr double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
   static constexpr double a[7][6] = {{0, 0, 0, 0, 0, 0},
@@ -65,10 +86,11 @@ void follow_path(const Chain& chain, const Motion& motion, const double* theta0,
         for (int r = 0; r < s; ++r) y += h * a[s][r] * K[r];
         K[s] = rates(chain, motion, t + c[s] * h, y, o);
       }
-      Vec next = theta, err = Vec::Zero(n);
+      Vec next = theta, err = Vec::Zero(theta.size());
       for (int r = 0; r < 7; ++r) next += h * a[6][r] * K[r], err += h * e[r] * K[r];
       double ratio = 0.0;
-      for (int i = 0; i < n; ++i) ratio = std::max(ratio, std::abs(err[i]) / (o.atol + o.rtol * std::abs(next[i])));
+      for (int i = 0; i < theta.size(); ++i)
+        ratio = std::max(ratio, std::abs(err[i]) / (o.atol + o.rtol * std::abs(next[i])));
       if (ratio <= 1.0) {
         t = (h == ts[k] - t) ? ts[k] : t + h;
         theta = next;
