@@ -33,7 +33,9 @@ def test_path_ik_matches_closed_form_ik_on_every_branch():
         assert max(_nearest(chain, th, T) for th, T in zip(open_loop, G)) <= 1e-6
         assert max(_nearest(chain, th, T) for th, T in zip(closed, G)) <= 1e-9
         assert max(_nearest(chain, th, T) for th, T in zip(second, G)) <= 1e-6
-        # and fk follows the motion
+        # and fk follows the motion: the drift report, open loop vs closed loop
+        drift_open, drift_closed = motion.path_drift(chain, B, ts, open_loop), motion.path_drift(chain, B, ts, closed)
+        assert drift_open.shape == (100, 2) and drift_closed.max() <= 1e-9 < drift_open.max() <= 1e-6
         assert max(np.abs(chain.fk(th) - T).max() for th, T in zip(closed, G)) <= 1e-9
 
 

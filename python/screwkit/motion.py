@@ -55,4 +55,20 @@ def cubic_spline(points, t=None, end: str = "natural", d_begin=None, d_end=None)
     return _motion.cubic_spline(points, t, end, d_begin, d_end)
 
 
-__all__ = ["Curve", "PiecewisePolynomial", "Helix", "cubic_spline", "Motion", "ProjectedMotion", "FrenetMotion", "BishopMotion", "follow_path"]
+def path_drift(chain, motion, ts, thetas):
+    """The drift of a joint path against the exact motion: (m, 2) rotation angle (rad) and position
+    error (m) of T(theta_k) against g(t_k), from the twist log(g T^-1) = [w; v] (|w|, and the
+    position error |p_g - p_T| directly)."""
+    import numpy as np
+
+    from . import lie
+
+    G = motion.sample(ts)[0]
+    out = np.empty((len(G), 2))
+    for k, (g, th) in enumerate(zip(G, thetas)):
+        T = chain.fk(th)
+        out[k] = np.linalg.norm(lie.log_se3(g @ lie.inverse_se3(T))[:3]), np.linalg.norm(g[:3, 3] - T[:3, 3])
+    return out
+
+
+__all__ = ["Curve", "PiecewisePolynomial", "Helix", "cubic_spline", "Motion", "ProjectedMotion", "FrenetMotion", "BishopMotion", "follow_path", "path_drift"]

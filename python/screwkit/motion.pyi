@@ -57,3 +57,4 @@ class BishopMotion(Motion):
 
 def follow_path(chain: object, motion: Motion, theta0: ArrayLike, ts: ArrayLike, rtol: float = 1e-10,
                 atol: float = 1e-12, min_sigma: float = 1e-4, gain: float = 0.0, order: int = 1) -> F64: ...  # (m, 6)
+def path_drift(chain: object, motion: Motion, ts: ArrayLike, thetas: ArrayLike) -> F64: ...  # (m, 2)
