@@ -93,6 +93,10 @@ def test_straight_line_has_zero_curvature_and_torsion():
     c = motion.cubic_spline([[0, 0, 0], [1, 2, 3], [2, 4, 6]])
     F = c.frenet_scalars([0.2, 1.0, 1.7])
     np.testing.assert_allclose(F[:, 1:], 0.0, atol=1e-12)
+    # unevenly spaced on the line: p'' != 0 but parallel to p' (p' x p'' is rounding noise)
+    c = motion.cubic_spline([[0, 0, 0], [0.3, 0.6, 0.9], [2, 4, 6], [2.2, 4.4, 6.6]], [0, 0.7, 1.1, 3.0])
+    F = c.frenet_scalars(np.linspace(0, 3, 31))
+    np.testing.assert_allclose(F[:, 1:], 0.0, atol=1e-12)  # (was tau ~ 1e13 from the noise)
 
 
 def test_bad_input():

@@ -118,3 +118,7 @@ def test_bishop_bad_input():
         motion.BishopMotion(c).sample([3.5])
     with pytest.raises(ValueError):
         motion.BishopMotion(c, normal0=[np.nan, 0, 0])
+    with pytest.raises(ValueError, match="tol"):
+        motion.BishopMotion(c, tol=-1.0)
+    tiny = motion.BishopMotion(c, tol=1e-20)  # below round-off: clamped, and it ends
+    np.testing.assert_allclose(tiny.sample([2.0])[0], motion.BishopMotion(c).sample([2.0])[0], atol=1e-11)

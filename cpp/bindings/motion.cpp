@@ -87,7 +87,7 @@ void bind_motion(py::module_& m) {
       .def("frenet_scalars", &frenet, arg("ts"),
            "(m, 3): arc-length speed v = |p'|, curvature k = |p' x p''| / v^3, torsion t = (p' x p'').p''' / |p' x p''|^2 "
            "(0 where p' x p'' = 0).");
-  py::class_<motion::PiecewisePolynomial, motion::Curve>(m, "PiecewisePolynomial",
+  py::class_<motion::PiecewisePolynomial, motion::Curve>(m, "PiecewisePolynomial", py::is_final(),
                                                          "p(t) = sum_i c_ki (t - b_k)^i on [b_k, b_k+1].")
       .def(py::init([](const py::handle& breaks, const py::handle& coeffs) {
              const Array b = checked(breaks, "breaks", {-1});
@@ -135,12 +135,12 @@ void bind_motion(py::module_& m) {
   py::class_<motion::Motion>(m, "Motion", "A rigid motion: sample(ts) -> (poses, twists, twist derivatives).")
       .def("sample", &samples<motion::Motion>, arg("ts"),
            "(poses (m, 4, 4), twists [w; v] = g' g^-1 (m, 6), their derivatives (m, 6)).");
-  py::class_<motion::FrenetMotion, motion::Motion>(m, "FrenetMotion", "Frenet-Serret motion R = [t n b] along a curve.")
+  py::class_<motion::FrenetMotion, motion::Motion>(m, "FrenetMotion", py::is_final(), "Frenet-Serret motion R = [t n b] along a curve.")
       .def(py::init<const motion::Curve&>(), arg("curve"), py::keep_alive<1, 2>())
       .def("sample", &samples<motion::FrenetMotion>, arg("ts"),
            "(poses (m, 4, 4), twists [w; v] = g' g^-1 (m, 6), their derivatives (m, 6)); ValueError naming t where "
            "the curvature is 0.");
-  py::class_<motion::BishopMotion, motion::Motion>(m, "BishopMotion", "Bishop (rotation-minimising) motion R = [t n1 n2].")
+  py::class_<motion::BishopMotion, motion::Motion>(m, "BishopMotion", py::is_final(), "Bishop (rotation-minimising) motion R = [t n1 n2].")
       .def(py::init([](const motion::Curve& c, const py::handle& normal0, double tol) {
              const Vec3 n0 = normal0.is_none() ? motion::default_normal(c, c.t_begin()) : as_vec3(normal0, "normal0");
              return motion::BishopMotion(c, n0, tol);
@@ -176,7 +176,7 @@ void bind_motion(py::module_& m) {
       "Path-following IK (Selig & Wu eq. 24): theta (m, 6) at ts from theta0 at ts[0], theta' = J_s^-1 (q + gain "
       "log(g T^-1)), Dormand-Prince 5(4).");
   py::class_<motion::ProjectedMotion, motion::Motion>(
-      m, "ProjectedMotion",
+      m, "ProjectedMotion", py::is_final(),
       "Projection interpolation (Selig & Wu VI), t in [0, 1]: Belta-Kumar R = polar(M W), d = T; from_points: "
       "Hofer-Pottmann-Ravani's least-squares fit of interpolated body points.")
       .def(py::init([](const py::handle& poses, const std::string& basis, const py::handle& W) {
@@ -194,7 +194,7 @@ void bind_motion(py::module_& m) {
           arg("poses"), arg("basis"), arg("points"))
       .def_property_readonly("W", [](const motion::ProjectedMotion& p) { return Mat3(p.W()); })
       .def_property_readonly("centre", [](const motion::ProjectedMotion& p) { return Vec3(p.centre()); });
-  py::class_<motion::Helix, motion::Curve>(m, "Helix", "p(t) = (r cos t, r sin t, h t).")
+  py::class_<motion::Helix, motion::Curve>(m, "Helix", py::is_final(), "p(t) = (r cos t, r sin t, h t).")
       .def(py::init<double, double, double, double>(), arg("radius"), arg("pitch"), arg("t_begin"), arg("t_end"))
       .def_property_readonly("radius", &motion::Helix::radius)
       .def_property_readonly("pitch", &motion::Helix::pitch);

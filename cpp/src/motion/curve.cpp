@@ -10,9 +10,8 @@ namespace screwkit::motion {
 FrenetScalars frenet_scalars(const CurveJet& j) noexcept {
   const Vec3 b = j.d1.cross(j.d2);
   const double v = j.d1.norm(), bb = b.squaredNorm();
-  const double kappa = v > 0.0 ? std::sqrt(bb) / (v * v * v) : 0.0;
-  const double tau = bb > 0.0 ? b.dot(j.d3) / bb : 0.0;
-  return {v, kappa, tau};
+  if (!(std::sqrt(bb) > 1e-9 * v * j.d2.norm())) return {v, 0.0, 0.0};  // straight (to rounding): κ = 0, τ undefined
+  return {v, std::sqrt(bb) / (v * v * v), b.dot(j.d3) / bb};
 }
 
 namespace {

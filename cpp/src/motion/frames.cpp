@@ -1,5 +1,7 @@
 #include "screwkit/motion/frames.hpp"
 
+#include "format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -22,7 +24,7 @@ MotionSample FrenetMotion::sample(double t) const {
   const Vec3 B = j.d1.cross(j.d2), dB = j.d1.cross(j.d3);  // ṗ × p̈ and its derivative
   const double v = j.d1.norm(), nB = B.norm();
   if (!(nB > 1e-9 * v * j.d2.norm()))
-    throw std::invalid_argument("FrenetMotion: the Frenet frame is undefined at t = " + std::to_string(t) +
+    throw std::invalid_argument("FrenetMotion: the Frenet frame is undefined at t = " + detail::num(t) +
                                 " (curvature 0: ṗ and p̈ parallel; the Bishop frame is defined there)");
   const Vec3 tt = j.d1 / v, b = B / nB, n = b.cross(tt);
   const double kappa = nB / (v * v * v), tau = B.dot(j.d3) / (nB * nB);
@@ -40,7 +42,7 @@ namespace {
 /// t, ṫ, ẗ of the unit tangent t = ṗ / v (v̇ = t·p̈, v̈ = ṫ·p̈ + t·p⃛).
 void tangent_jet(const CurveJet& j, double s, Vec3& t, Vec3& dt, Vec3& ddt) {
   const double v = j.d1.norm();
-  if (!(v > 0.0)) throw std::invalid_argument("BishopMotion: the curve is not regular (ṗ = 0) at t = " + std::to_string(s));
+  if (!(v > 0.0)) throw std::invalid_argument("BishopMotion: the curve is not regular (ṗ = 0) at t = " + detail::num(s));
   t = j.d1 / v;
   const double dv = t.dot(j.d2);
   dt = (j.d2 - dv * t) / v;
@@ -75,8 +77,10 @@ Vec3 BishopMotion::step(double s, const Vec3& n, double h) const {
 
 BishopMotion::BishopMotion(const Curve& curve, const Vec3& normal0, double tol) : curve_(curve) {
   if (!normal0.allFinite()) throw std::invalid_argument("BishopMotion: the initial normal must be finite");
-  if (!(tol > 0.0)) throw std::invalid_argument("BishopMotion: tol must be positive");
+  if (!(tol > 0.0) || !std::isfinite(tol)) throw std::invalid_argument("BishopMotion: tol must be positive and finite");
+  tol = std::max(tol, 1e-14);  // below round-off the step control cannot succeed
   const double t0 = curve.t_begin(), t1 = curve.t_end();
+  if (!(t0 < t1)) throw std::invalid_argument("BishopMotion: the curve's range is empty (t_begin ≥ t_end)");
   Vec3 tt, dt, ddt;
   tangent_jet(curve.jet(t0), t0, tt, dt, ddt);
   const Vec3 n0 = normal0 - normal0.dot(tt) * tt;
@@ -89,21 +93,22 @@ BishopMotion::BishopMotion(const Curve& curve, const Vec3& normal0, double tol) 
     h = std::min(h, t1 - s);
     const Vec3 full = step(s, n, h), half = step(s + 0.5 * h, step(s, n, 0.5 * h), 0.5 * h);
     const double err = (full - half).norm();
+    if (knots_.size() > 10'000'000) throw std::invalid_argument("BishopMotion: more than 10^7 steps (tol too small?)");
     if (err <= tol || h <= 1e-12 * (t1 - t0)) {
       s = (h == t1 - s) ? t1 : s + h;
       tangent_jet(curve.jet(s), s, tt, dt, ddt);
       n = transverse(half, tt);
       knots_.push_back(s), normals_.push_back(n);
     }
-    h *= std::clamp(0.9 * std::pow(tol / std::max(err, 1e-300), 0.2), 0.2, 2.0);
+    h = std::max(h * std::clamp(0.9 * std::pow(tol / std::max(err, 1e-300), 0.2), 0.2, 2.0), 1e-12 * (t1 - t0));
   }
 }
 
 MotionSample BishopMotion::sample(double t) const {
   const double t0 = knots_.front(), t1 = knots_.back();
   if (!(t >= t0 - 1e-9 * (t1 - t0) && t <= t1 + 1e-9 * (t1 - t0)))
-    throw std::invalid_argument("BishopMotion: t = " + std::to_string(t) + " is outside the curve's [" +
-                                std::to_string(t0) + ", " + std::to_string(t1) + "]");
+    throw std::invalid_argument("BishopMotion: t = " + detail::num(t) + " is outside the curve's [" +
+                                detail::num(t0) + ", " + detail::num(t1) + "]");
   // from the knot before t
   const auto it = std::upper_bound(knots_.begin() + 1, knots_.end() - 1, t);
   const std::size_t k = static_cast<std::size_t>(it - knots_.begin()) - 1;

@@ -1,5 +1,7 @@
 #include "screwkit/motion/path_ik.hpp"
 
+#include "format.hpp"
+
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -26,8 +28,8 @@ Vec rates(const Chain& chain, const Motion& motion, double t, const Vec& y, cons
   const Eigen::Matrix<double, 6, 6> Js = J;
   const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(Js);
   if (svd.singularValues()[5] < o.min_sigma)
-    throw std::invalid_argument("follow_path: near a singularity at t = " + std::to_string(t) +
-                                " (smallest singular value of J_s " + std::to_string(svd.singularValues()[5]) +
+    throw std::invalid_argument("follow_path: near a singularity at t = " + detail::num(t) +
+                                " (smallest singular value of J_s " + detail::num(svd.singularValues()[5]) +
                                 " < min_sigma)");
   const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(Js);
   if (o.order == 1) {
@@ -53,13 +55,17 @@ void follow_path(const Chain& chain, const Motion& motion, const double* theta0,
   for (int k = 1; k < m; ++k)
     if (!(ts[k] >= ts[k - 1])) throw std::invalid_argument("follow_path: the times must be increasing");
   if (o.order != 1 && o.order != 2) throw std::invalid_argument("follow_path: order must be 1 or 2");
+  if (!(o.rtol >= 0.0 && o.atol >= 0.0 && std::isfinite(o.rtol) && std::isfinite(o.atol)) || o.rtol + o.atol == 0.0)
+    throw std::invalid_argument("follow_path: rtol and atol must be finite and ≥ 0, not both 0");
+  if (!(o.min_sigma >= 0.0 && std::isfinite(o.min_sigma)) || !(o.gain >= 0.0 && std::isfinite(o.gain)) || o.max_steps < 1)
+    throw std::invalid_argument("follow_path: min_sigma and gain must be finite and ≥ 0, max_steps ≥ 1");
   Vec theta = Eigen::Map<const Eigen::VectorXd>(theta0, n);
   if (!theta.allFinite()) throw std::invalid_argument("follow_path: theta0 must be finite");
-  if (o.order == 2 && m > 0) {  // the state (θ, θ̇) with θ̇ = J_s⁻¹ q at t_0
-    Mat4 T;
-    const Eigen::Matrix<double, 6, 6> Js = chain.jacobian_space(theta, T);
+  if (o.order == 2 && m > 0) {  // the state (θ, θ̇) with θ̇ = J_s⁻¹ q at t_0 (checked for a singularity)
+    PathIKOptions first = o;
+    first.order = 1, first.gain = 0.0;
     Vec y(2 * n);
-    y.head(n) = theta, y.tail(n) = Js.partialPivLu().solve(motion.sample(ts[0]).q);
+    y.head(n) = theta, y.tail(n) = rates(chain, motion, ts[0], theta, first);
     theta = y;
   }
   // Dormand–Prince 5(4) tableau
@@ -71,13 +77,14 @@ void follow_path(const Chain& chain, const Motion& motion, const double* theta0,
                                      {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729, 0, 0},
                                      {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656, 0},
                                      {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
+  static constexpr double b5[7] = {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84, 0};
   static constexpr double e[7] = {71.0 / 57600, 0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525,
                                   -1.0 / 40};  // 5th- minus 4th-order weights
   double t = m > 0 ? ts[0] : 0.0, h = 1e-3;
   int steps = 0;
   for (int k = 0; k < m; ++k) {
     while (t < ts[k]) {
-      if (++steps > o.max_steps) throw std::invalid_argument("follow_path: too many steps before t = " + std::to_string(ts[k]));
+      if (++steps > o.max_steps) throw std::invalid_argument("follow_path: too many steps before t = " + detail::num(ts[k]));
       h = std::min(h, ts[k] - t);
       Vec K[7];
       K[0] = rates(chain, motion, t, theta, o);
@@ -87,17 +94,18 @@ void follow_path(const Chain& chain, const Motion& motion, const double* theta0,
         K[s] = rates(chain, motion, t + c[s] * h, y, o);
       }
       Vec next = theta, err = Vec::Zero(theta.size());
-      for (int r = 0; r < 7; ++r) next += h * a[6][r] * K[r], err += h * e[r] * K[r];
+      for (int r = 0; r < 7; ++r) next += h * b5[r] * K[r], err += h * e[r] * K[r];
       double ratio = 0.0;
       for (int i = 0; i < theta.size(); ++i)
         ratio = std::max(ratio, std::abs(err[i]) / (o.atol + o.rtol * std::abs(next[i])));
+      if (!next.allFinite()) ratio = 1e300;  // (NaN ratios are rejected below too)
       if (ratio <= 1.0) {
         t = (h == ts[k] - t) ? ts[k] : t + h;
         theta = next;
       } else if (h < 1e-14 * (1.0 + std::abs(t))) {
-        throw std::invalid_argument("follow_path: the step size underflowed at t = " + std::to_string(t));
+        throw std::invalid_argument("follow_path: the step size underflowed at t = " + detail::num(t));
       }
-      h *= std::clamp(0.9 * std::pow(std::max(ratio, 1e-300), -0.2), 0.2, 5.0);
+      h *= (ratio <= 1e300) ? std::clamp(0.9 * std::pow(std::max(ratio, 1e-300), -0.2), 0.2, 5.0) : 0.2;
     }
     for (int i = 0; i < n; ++i) out[n * k + i] = theta[i];
   }

@@ -1,8 +1,11 @@
 #include "screwkit/motion/projection.hpp"
 
+#include "format.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -108,7 +111,7 @@ ProjectedMotion ProjectedMotion::from_points(std::vector<Mat4> poses, Basis basi
 }
 
 MotionSample ProjectedMotion::sample(double t) const {
-  if (!(t >= 0.0 && t <= 1.0)) throw std::invalid_argument("ProjectedMotion: t = " + std::to_string(t) + " is outside [0, 1]");
+  if (!(t >= 0.0 && t <= 1.0)) throw std::invalid_argument("ProjectedMotion: t = " + detail::num(t) + " is outside [0, 1]");
   std::vector<double> f[3];
   basis_functions(basis_, static_cast<int>(poses_.size()), t, f);
   Mat3 M[3] = {Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
@@ -117,7 +120,7 @@ MotionSample ProjectedMotion::sample(double t) const {
     for (int r = 0; r < 3; ++r) M[r] += f[r][i] * poses_[i].topLeftCorner<3, 3>(), T[r] += f[r][i] * poses_[i].topRightCorner<3, 1>();
   const Mat3 A = M[0] * W_, dA = M[1] * W_, ddA = M[2] * W_;
   if (!(A.determinant() > 0.0))
-    throw std::invalid_argument("ProjectedMotion: det M W ≤ 0 at t = " + std::to_string(t) +
+    throw std::invalid_argument("ProjectedMotion: det M W ≤ 0 at t = " + detail::num(t) +
                                 " (the affine interpolant has no nearby rotation)");
   // polar decomposition A = R S from the SVD A = U Σ Vᵀ: R = U Vᵀ, S = V Σ Vᵀ
   const Eigen::JacobiSVD<Mat3> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);

@@ -19,7 +19,8 @@ struct FrenetScalars {
   double v, kappa, tau;
 };
 
-/// v, κ, τ from a jet (Frenet–Serret); τ = 0 where ṗ × p̈ = 0 (a straight stretch: τ undefined).
+/// v, κ, τ from a jet (Frenet–Serret); κ = τ = 0 where |ṗ × p̈| ≤ 1e-9 |ṗ| |p̈| (straight to
+/// rounding: τ undefined there).
 FrenetScalars frenet_scalars(const CurveJet& j) noexcept;
 
 /// A parametrised space curve on [t_begin, t_end] (evaluation outside extends the end pieces);

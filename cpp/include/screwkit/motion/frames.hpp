@@ -40,12 +40,13 @@ class FrenetMotion : public Motion {
 /// Bishop motion (§IV): R = [t n1 n2] with ṫ = v k1 n1 + v k2 n2, ṅ1 = −v k1 t, ṅ2 = −v k2 t, so
 /// ω = t × ṫ = −v k2 n1 + v k1 n2 (no component along t) and ω̇ = t × ẗ, from the curve's jet; the
 /// normal n1 is parallel-transported, ṅ1 = −(ṫ · n1) t, by RK4 with steps chosen so that one step
-/// and two half steps agree to `tol` (kept, and the sample at t integrated from the knot before
+/// and two half steps agree to `tol` (a local tolerance, ≥ 1e-14: the error grows with the number
+/// of steps, ~1e-12 over 1 500 of them; kept, and the sample at t integrated from the knot before
 /// it), so it is defined through inflection points (κ = 0). The curve must outlive the motion.
 class BishopMotion : public Motion {
  public:
   /// n1 at t_begin: `normal0` made perpendicular to t and unit. Throws std::invalid_argument when
-  /// normal0 is not finite or parallel to t, or where the curve is not regular (ṗ = 0).
+  /// normal0 is not finite or parallel to t, the range is empty, or the curve is not regular (ṗ = 0).
   BishopMotion(const Curve& curve, const Vec3& normal0, double tol = 1e-13);
   /// Throws std::invalid_argument for t outside [t_begin, t_end].
   MotionSample sample(double t) const override;
