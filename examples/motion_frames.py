@@ -29,7 +29,8 @@ def draw_frames(ax, G, length, title):
 
 def main(out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
-    points = np.array([[0, 0, 0], [1, 1, 0.3], [2, 0.5, 1.0], [2.5, -0.5, 0.5], [3.5, 0, 0.2]], dtype=float)
+    # a spline along which the Frenet binormal turns ~165 deg and the Bishop normal ~84 deg (as in Fig. 1)
+    points = np.array([[0.0, 0.0, 0.0], [0.21, 1.5, -0.84], [0.27, 1.18, -1.96], [0.67, 0.34, -0.3], [0.69, 0.13, -0.26]])
     curve = motion.cubic_spline(points, [0, 1, 2, 3, 4])
     ts = np.linspace(0.05, 3.95, 160)  # the natural ends have p'' = 0: no Frenet frame there
     frenet = motion.FrenetMotion(curve).sample(ts)[0]
