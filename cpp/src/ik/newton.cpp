@@ -4,21 +4,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../lie/small_angle.hpp"
 #include "screwkit/lie/so3.hpp"
 
 namespace screwkit::detail {
 
 namespace {
-
-/// cos d, sin d; by their Taylor series for a Newton step's small d (error < d⁶/720).
-void small_cos_sin(double d, double& c, double& s) noexcept {
-  if (std::abs(d) < 1e-3) {
-    const double d2 = d * d;
-    c = 1.0 - 0.5 * d2 * (1.0 - d2 * (1.0 / 12)), s = d * (1.0 - d2 * (1.0 / 6) * (1.0 - d2 * (1.0 / 20)));
-  } else {
-    c = std::cos(d), s = std::sin(d);
-  }
-}
 
 /// x with J x = b (6 × 6): Gaussian elimination with partial pivoting on [J | b], column-major as
 /// J is, rows exchanged through an index; a zero pivot is taken as 1e-300 (a singular J gives a
@@ -103,7 +94,7 @@ bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, doubl
     if (start)
       for (int j = 0; j < n; ++j) {
         double cd, sd;
-        small_cos_sin(dq[j], cd, sd);
+        cos_sin_small(dq[j], cd, sd);
         const double cj = c[j] * cd - s[j] * sd;
         s[j] = s[j] * cd + c[j] * sd, c[j] = cj;
       }

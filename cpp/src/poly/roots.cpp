@@ -1,5 +1,7 @@
 #include "screwkit/poly/roots.hpp"
 
+#include "../lie/small_angle.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -64,13 +66,10 @@ const TrigTable& trig_table() {
 void trig_eval(const double* a, const double* b, int n, double t, double* v) noexcept {
   const TrigTable& tab = trig_table();
   const double h = 2.0 * M_PI / kTrigGrid;
-  const double jr = std::nearbyint(t / h), d = t - jr * h, d2 = d * d;
+  const double jr = std::nearbyint(t / h), d = t - jr * h;
   const int j = static_cast<int>(jr) & (kTrigGrid - 1);  // two's complement: negative j wraps too
-  // errors below |δ|¹¹/11! and |δ|¹²/12! (< 1e-25)
-  // (products with the reciprocals: no divisions on the critical path)
-  const double sd = d * (1.0 - d2 * (1.0 / 6) * (1.0 - d2 * (1.0 / 20) * (1.0 - d2 * (1.0 / 42) * (1.0 - d2 * (1.0 / 72)))));
-  const double cd =
-      1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12) * (1.0 - d2 * (1.0 / 30) * (1.0 - d2 * (1.0 / 56) * (1.0 - d2 * (1.0 / 90)))));
+  double cd, sd;
+  detail::cos_sin_small(d, cd, sd);
   const double c1 = tab.c[0][j] * cd - tab.s[0][j] * sd, s1 = tab.s[0][j] * cd + tab.c[0][j] * sd;
   double ck = 1.0, sk = 0.0, p = a[0], dp = 0.0, dd = 0.0;
   for (int k = 1; k <= n; ++k) {
