@@ -20,6 +20,10 @@ target_link_libraries(bench_ik PRIVATE screwkit)
 add_executable(bench_general_6r bench_general_6r.cpp)
 target_link_libraries(bench_general_6r PRIVATE screwkit)
 
+# Interpolated motions and path-following IK, screwkit only (bench_motion.py: the same from Python).
+add_executable(bench_motion bench_motion.cpp)
+target_link_libraries(bench_motion PRIVATE screwkit)
+
 if(SCREWKIT_BENCH_PINOCCHIO)
   if(NOT pinocchio_DIR)
     find_package(Python COMPONENTS Interpreter QUIET)

@@ -1,16 +1,21 @@
 """Interpolated motions (screwkit.motion): µs per sample of pose + velocity screw + its derivative
 (Python batch calls, C++ inside) for the Frenet, Bishop and projected motions, and the cost of
 path-following IK per second of motion (PUMA 560 along a Bishop motion on a 5-point spline,
-4 s, 100 output samples). No anchor library in the environment implements these motions.
+4 s, 100 output samples); bench_motion.cpp times the same from C++. No anchor library in the environment implements these motions.
 
     python bench/bench_motion.py
 """
 
+import os
+import sys
 import time
 
 import numpy as np
 
-from screwkit import ik, lie, motion, robots
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_harness import splitmix64_uniform  # noqa: E402
+
+from screwkit import ik, lie, motion, robots  # noqa: E402
 
 
 def best_of(f, reps=7):
@@ -27,8 +32,9 @@ def main():
     curve = motion.cubic_spline(P, [0, 1, 2, 3, 4])
     ts = np.linspace(0.05, 3.95, 10000)
     F, B = motion.FrenetMotion(curve), motion.BishopMotion(curve)
-    rng = np.random.default_rng(1)
-    poses = np.array([lie.exp_se3(np.concatenate([0.6 * rng.normal(size=3), rng.normal(size=3)])) for _ in range(4)])
+    xi = splitmix64_uniform(20261214, 24, -1.0, 1.0).reshape(4, 6)  # the poses of bench_motion.cpp
+    xi[:, :3] *= 0.6
+    poses = np.array([lie.exp_se3(x) for x in xi])
     proj = {b: motion.ProjectedMotion(poses, b) for b in ("bernstein", "bspline", "lagrange")}
     u = np.linspace(0, 1, 10000)
     print("| motion (10 000 samples per call) | µs per sample |")
