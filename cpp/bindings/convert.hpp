@@ -93,5 +93,7 @@ void bind_kinematics(py::module_& m);
 void bind_ik(py::module_& m);
 void bind_poly(py::module_& m);
 void bind_motion(py::module_& m);
+void bind_dynamics(py::module_& m);
+void bind_control(py::module_& m);
 
 }  // namespace screwkit::bind

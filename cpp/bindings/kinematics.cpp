@@ -44,8 +44,30 @@ std::string types_str(const Chain& c) {
 }
 
 // Limits, inertias and name are optional on both constructors; applied after construction.
+Chain with_inertias(const Chain& c, const py::object& masses, const py::object& coms, const py::object& inertias) {
+  const py::ssize_t n = c.dof();
+  const Array m = checked(masses, "masses", {n});
+  const Array cm = checked(coms, "coms", {n, 3});
+  const Array in = checked(inertias, "inertias", {n, 3, 3});
+  std::vector<LinkInertia> li(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    li[i].mass = m.data()[i];
+    li[i].com = Eigen::Map<const Vec3>(cm.data() + 3 * i);
+    li[i].inertia = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(in.data() + 9 * i);
+  }
+  return c.with_inertias(li);
+}
+
+Chain with_joint_dynamics(const Chain& c, const py::object& damping, const py::object& armature) {
+  const py::ssize_t n = c.dof();
+  const Eigen::VectorXd b = damping.is_none() ? c.damping() : as_vector(damping, "damping", n);
+  const Eigen::VectorXd a = armature.is_none() ? c.armature() : as_vector(armature, "armature", n);
+  return c.with_joint_dynamics(b, a);
+}
+
 Chain apply_options(Chain c, const py::object& lower, const py::object& upper, const py::object& masses,
-                   const py::object& coms, const py::object& inertias, const std::string& name) {
+                   const py::object& coms, const py::object& inertias, const py::object& damping,
+                   const py::object& armature, const std::string& name) {
   const py::ssize_t n = c.dof();
   if (!lower.is_none() || !upper.is_none()) {
     auto lim = [&](const py::object& o, const Eigen::VectorXd& dflt, const char* what) {
@@ -62,17 +84,9 @@ Chain apply_options(Chain c, const py::object& lower, const py::object& upper, c
   if (!masses.is_none() || !coms.is_none() || !inertias.is_none()) {
     if (masses.is_none() || coms.is_none() || inertias.is_none())
       throw py::value_error("give masses (n,), coms (n,3) and inertias (n,3,3) together");
-    const Array m = checked(masses, "masses", {n});
-    const Array cm = checked(coms, "coms", {n, 3});
-    const Array in = checked(inertias, "inertias", {n, 3, 3});
-    std::vector<LinkInertia> li(n);
-    for (py::ssize_t i = 0; i < n; ++i) {
-      li[i].mass = m.data()[i];
-      li[i].com = Eigen::Map<const Vec3>(cm.data() + 3 * i);
-      li[i].inertia = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(in.data() + 9 * i);
-    }
-    c = c.with_inertias(li);
+    c = with_inertias(c, masses, coms, inertias);
   }
+  if (!damping.is_none() || !armature.is_none()) c = with_joint_dynamics(c, damping, armature);
   return c.with_name(name);
 }
 
@@ -112,7 +126,8 @@ Construct with Chain.from_screws or Chain.from_dh.)doc")
       .def_static(
           "from_screws",
           [](py::handle screws, py::handle home, py::object joint_types, py::object link_frames, py::object lower,
-             py::object upper, py::object masses, py::object coms, py::object inertias, std::string name) {
+             py::object upper, py::object masses, py::object coms, py::object inertias, py::object damping,
+             py::object armature, std::string name) {
             const Array S = checked(screws, "screws", {-1, 6});
             const py::ssize_t n = S.shape(0);
             std::vector<Twist> sv(n);
@@ -125,23 +140,25 @@ Construct with Chain.from_screws or Chain.from_dh.)doc")
             }
             const Mat4 M = as_mat4(home, "home");
             const auto types = parse_types(joint_types, n);
-            return rethrow([&] { return apply_options(Chain(sv, M, types, frames), lower, upper, masses, coms, inertias, name); });
+            return rethrow([&] { return apply_options(Chain(sv, M, types, frames), lower, upper, masses, coms, inertias, damping, armature, name); });
           },
           arg("screws"), arg("home"), arg("joint_types") = py::none(), py::kw_only(), arg("link_frames") = py::none(),
           arg("lower") = py::none(), arg("upper") = py::none(), arg("masses") = py::none(), arg("coms") = py::none(),
-          arg("inertias") = py::none(), arg("name") = "",
+          arg("inertias") = py::none(), arg("damping") = py::none(), arg("armature") = py::none(), arg("name") = "",
           R"doc(Chain from home screws (n,6) [w; v] in the base frame and home pose M (4,4).
 
 joint_types: 'RRP…' string or list of 'R'/'P' (default all revolute). Revolute screws need
 |w| = 1 and w.v = 0; prismatic ones w = 0 and |v| = 1. link_frames (n,4,4) are the home poses of
 the link frames (default: on each joint axis, base-aligned). lower/upper: joint limits (default
 [-pi, pi] revolute, (-inf, inf) prismatic). masses (n,), coms (n,3) and inertias (n,3,3, about
-the centre of mass) are in each link's frame.)doc")
+the centre of mass) are in each link's frame. damping (n,): viscous joint damping b_i (joint force
+-b_i qd_i); armature (n,): reflected rotor inertia added to the mass matrix diagonal (default 0).)doc")
       .def_static(
           "from_dh",
           [](py::handle a, py::handle alpha, py::handle d, py::object theta_offset, py::object joint_types,
              std::string convention, py::object base, py::object tool, py::object lower, py::object upper,
-             py::object masses, py::object coms, py::object inertias, std::string name) {
+             py::object masses, py::object coms, py::object inertias, py::object damping, py::object armature,
+             std::string name) {
             const Array A = checked(a, "a", {-1});
             const py::ssize_t n = A.shape(0);
             const Eigen::VectorXd al = as_vector(alpha, "alpha", n), dd = as_vector(d, "d", n);
@@ -156,12 +173,12 @@ the centre of mass) are in each link's frame.)doc")
             for (py::ssize_t i = 0; i < n; ++i) rows[i] = DHRow{A.data()[i], al[i], dd[i], th[i], types[i]};
             const Mat4 B = base.is_none() ? Mat4::Identity() : as_pose(base, "base");
             const Mat4 Tt = tool.is_none() ? Mat4::Identity() : as_pose(tool, "tool");
-            return rethrow([&] { return apply_options(Chain::from_dh(rows, conv, B, Tt), lower, upper, masses, coms, inertias, name); });
+            return rethrow([&] { return apply_options(Chain::from_dh(rows, conv, B, Tt), lower, upper, masses, coms, inertias, damping, armature, name); });
           },
           arg("a"), arg("alpha"), arg("d"), arg("theta_offset") = py::none(), arg("joint_types") = py::none(),
           py::kw_only(), arg("convention") = "standard", arg("base") = py::none(), arg("tool") = py::none(),
           arg("lower") = py::none(), arg("upper") = py::none(), arg("masses") = py::none(), arg("coms") = py::none(),
-          arg("inertias") = py::none(), arg("name") = "",
+          arg("inertias") = py::none(), arg("damping") = py::none(), arg("armature") = py::none(), arg("name") = "",
           R"doc(Chain from Denavit-Hartenberg parameters (n,) each.
 
 convention='standard': T_{i-1,i} = Rz(theta) Tz(d) Tx(a) Rx(alpha), joint i about z_{i-1};
@@ -198,6 +215,16 @@ which masses/coms/inertias are given. Other options as in from_screws.)doc")
         for (int i = 0; i < c.dof(); ++i) I[i] = c.inertias()[i].inertia;
         return stack(I.data(), c.dof());
       }, "(n,3,3) rotational inertias about the centres of mass, in the link frames [kg m^2]")
+      .def_property_readonly("damping", &Chain::damping, "(n,) viscous joint damping b_i [N m s/rad or N s/m]")
+      .def_property_readonly("armature", &Chain::armature, "(n,) armature: reflected rotor inertia [kg m^2 or kg]")
+      .def("with_inertias", [](const Chain& c, py::object masses, py::object coms, py::object inertias) {
+        return rethrow([&] { return with_inertias(c, masses, coms, inertias); });
+      }, arg("masses"), arg("coms"), arg("inertias"),
+         "A copy with link masses (n,), centres of mass (n,3) and inertias about them (n,3,3), in the link frames.")
+      .def("with_joint_dynamics", [](const Chain& c, py::object damping, py::object armature) {
+        return rethrow([&] { return with_joint_dynamics(c, damping, armature); });
+      }, arg("damping") = py::none(), arg("armature") = py::none(),
+         "A copy with joint damping and/or armature (n,) each (None keeps the current values).")
       .def("fk", [](const Chain& c, py::handle q) { return to_numpy(c.fk(VectorView(q, "q", c.dof()).map)); }, arg("q"),
            "T_base_ee(q) (4,4) = exp(q1 S1) ... exp(qn Sn) M.")
       .def("fk_batch", [](const Chain& c, py::handle Q) {

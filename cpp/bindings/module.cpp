@@ -11,4 +11,8 @@ PYBIND11_MODULE(_core, m) {
   screwkit::bind::bind_poly(poly);
   auto motion = m.def_submodule("motion", "space curves and interpolated rigid-body motions");
   screwkit::bind::bind_motion(motion);
+  auto dynamics = m.def_submodule("dynamics", "rigid-body dynamics in screw form");
+  screwkit::bind::bind_dynamics(dynamics);
+  auto control = m.def_submodule("control", "path-following and computed-torque controllers");
+  screwkit::bind::bind_control(control);
 }

@@ -194,10 +194,15 @@ void bind_motion(py::module_& m) {
           arg("poses"), arg("basis"), arg("points"))
       .def_property_readonly("W", [](const motion::ProjectedMotion& p) { return Mat3(p.W()); })
       .def_property_readonly("centre", [](const motion::ProjectedMotion& p) { return Vec3(p.centre()); });
-  py::class_<motion::Helix, motion::Curve>(m, "Helix", py::is_final(), "p(t) = (r cos t, r sin t, h t).")
-      .def(py::init<double, double, double, double>(), arg("radius"), arg("pitch"), arg("t_begin"), arg("t_end"))
+  py::class_<motion::Helix, motion::Curve>(m, "Helix", py::is_final(),
+                                          "p(t) = R (r cos t, r sin t, h t) + o about the z axis of frame (R, o).")
+      .def(py::init([](double r, double h, double t0, double t1, const py::handle& frame) {
+             return motion::Helix(r, h, t0, t1, frame.is_none() ? Mat4::Identity() : as_pose(frame, "frame"));
+           }),
+           arg("radius"), arg("pitch"), arg("t_begin"), arg("t_end"), arg("frame") = py::none())
       .def_property_readonly("radius", &motion::Helix::radius)
-      .def_property_readonly("pitch", &motion::Helix::pitch);
+      .def_property_readonly("pitch", &motion::Helix::pitch)
+      .def_property_readonly("frame", [](const motion::Helix& h) { return Mat4(h.frame()); });
 }
 
 }  // namespace screwkit::bind

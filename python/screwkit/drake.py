@@ -44,6 +44,7 @@ try:
         SpatialInertia,
         UnitInertia,
     )
+    from pydrake.systems.framework import LeafSystem
 except ImportError as exc:  # pragma: no cover - exercised only without Drake
     raise ImportError(
         "screwkit.drake needs Drake's Python bindings (pydrake), which are not installed; "
@@ -59,6 +60,8 @@ __all__ = [
     "chain_joints",
     "chain_from_plant",
     "chain_from_urdf",
+    "ControllerSystem",
+    "simulate",
 ]
 
 _MOVING_TYPES = {"revolute": "R", "prismatic": "P"}
@@ -183,7 +186,9 @@ def plant_from_chain(
       that the two coincide at ``q_i = 0`` and the plant's home is the chain's home;
     * a RevoluteJoint/PrismaticJoint ``{prefix}joint{i}`` with axis ``w`` / ``v`` of the home screw
       (re-expressed in ``J_i``), limits ``chain.lower[i] .. chain.upper[i]`` (infinite allowed);
-    * a JointActuator ``{prefix}joint{i}`` (no effort limit).
+      and the chain's viscous damping ``chain.damping[i]``;
+    * a JointActuator ``{prefix}joint{i}`` (no effort limit), with rotor inertia ``chain.armature[i]``
+      at gear ratio 1 when it is non-zero (Drake's reflected inertia, added to the mass matrix).
 
     Finally a FixedOffsetFrame ``{prefix}ee`` on the last body at the chain's home pose ``M``.
     Everything goes into a new model instance ``{prefix}{chain.name or "chain"}``.
@@ -222,6 +227,8 @@ def plant_from_chain(
     inertias = np.asarray(chain.inertias, dtype=float)
     lower = np.asarray(chain.lower, dtype=float)
     upper = np.asarray(chain.upper, dtype=float)
+    damping = np.asarray(chain.damping, dtype=float)
+    armature = np.asarray(chain.armature, dtype=float)
 
     instance_name = name_prefix + (chain.name or "chain")
     if plant.HasModelInstanceNamed(instance_name):
@@ -259,12 +266,16 @@ def plant_from_chain(
         frame_F = plant.AddFrame(FixedOffsetFrame(f"{jname}_parent", parent, X_PF, instance))
         frame_M = plant.AddFrame(FixedOffsetFrame(f"{jname}_child", body.body_frame(), X_BM, instance))
         if types[i] == "R":
-            joint = RevoluteJoint(jname, frame_F, frame_M, axis_J, damping=0.0)
+            joint = RevoluteJoint(jname, frame_F, frame_M, axis_J, damping=float(damping[i]))
         else:
-            joint = PrismaticJoint(jname, frame_F, frame_M, axis_J, damping=0.0)
+            joint = PrismaticJoint(jname, frame_F, frame_M, axis_J, damping=float(damping[i]))
         joint = plant.AddJoint(joint)
         joint.set_position_limits([lower[i]], [upper[i]])
-        actuators.append(plant.AddJointActuator(jname, joint))
+        actuator = plant.AddJointActuator(jname, joint)
+        if armature[i] > 0.0:  # Drake adds the reflected inertia gear_ratio^2 * rotor_inertia to M
+            actuator.set_default_gear_ratio(1.0)
+            actuator.set_default_rotor_inertia(float(armature[i]))
+        actuators.append(actuator)
         bodies.append(body)
         joints.append(joint)
         parent = body.body_frame()
@@ -496,3 +507,91 @@ def chain_from_urdf(path, base_link: str, tip_link: str, *, name: Optional[str] 
     if name is None:
         name = plant.GetModelInstanceName(models[0]) if models else path.stem
     return chain_from_plant(plant, frame(base_link), frame(tip_link), name=name)
+
+
+# ----------------------------------------------------------------------------------------------
+# closed loop: a screwkit controller driving a plant in Drake's simulator
+
+
+class ControllerSystem(LeafSystem):
+    """A Drake system wrapping a screwkit controller (:mod:`screwkit.control`): input port ``state``
+    ([q; qd], 2n, chain order), output port ``torque`` (n) = ``controller.torque(t, q, qd)``."""
+
+    def __init__(self, controller):
+        LeafSystem.__init__(self)
+        self._controller = controller
+        self._n = n = controller.dof
+        self._state = self.DeclareVectorInputPort("state", 2 * n)
+        self.DeclareVectorOutputPort("torque", n, self._calc_torque)
+
+    @property
+    def controller(self):
+        return self._controller
+
+    def _calc_torque(self, context, output):
+        x = self._state.Eval(context)
+        output.SetFromVector(self._controller.torque(context.get_time(), x[: self._n], x[self._n:]))
+
+
+def simulate(
+    chain: Chain,
+    controller,
+    q0,
+    qd0,
+    ts,
+    *,
+    gravity: Sequence[float] = (0.0, 0.0, -9.81),
+    integrator: str = "runge_kutta3",
+    accuracy: float = 1e-9,
+    max_step: float = 1e-2,
+):
+    """Simulate ``controller`` driving the plant :func:`plant_from_chain` builds from ``chain``
+    (its inertias, damping and armature; gravity in the world frame) with Drake's ``Simulator``.
+
+    The plant's state output feeds a :class:`ControllerSystem`, whose torques feed the plant's
+    actuation input. ``integrator`` is a Drake integration scheme (``"runge_kutta3"``: third order
+    with error control at the target ``accuracy``; ``"runge_kutta2"``, ``"runge_kutta5"``,
+    ``"implicit_euler"``, …), steps at most ``max_step``. From (q0, qd0) at ``ts[0]``, returns
+    ``(q, qd, tau)`` at the increasing times ``ts``, each (m, n) in chain order. The controller may
+    use a different model than ``chain`` (a model mismatch).
+    """
+    from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+    from pydrake.systems.framework import DiagramBuilder
+
+    ts = np.asarray(ts, dtype=float)
+    n = chain.dof
+    if ts.ndim != 1 or ts.size < 1 or not np.all(np.isfinite(ts)) or np.any(np.diff(ts) <= 0):
+        raise ValueError("ts must be a non-empty, finite, strictly increasing (m,) array")
+    if controller.dof != n:
+        raise ValueError(f"the controller has {controller.dof} joints, the chain {n}")
+    q0, qd0 = (np.asarray(x, dtype=float) for x in (q0, qd0))
+    if q0.shape != (n,) or qd0.shape != (n,) or not (np.all(np.isfinite(q0)) and np.all(np.isfinite(qd0))):
+        raise ValueError(f"q0 and qd0 must be finite ({n},) arrays")
+    builder = DiagramBuilder()
+    built = plant_from_chain(chain, gravity=gravity, finalize=False)
+    plant = builder.AddSystem(built.plant)
+    plant.Finalize()
+    ctrl = builder.AddSystem(ControllerSystem(controller))
+    qi, vi = built.q_indices(), built.v_indices()
+    if not (np.array_equal(qi, np.arange(n)) and np.array_equal(vi, np.arange(n))):
+        raise AssertionError("plant_from_chain: a plant holding one chain has q, v in chain order")
+    builder.Connect(plant.get_state_output_port(built.model_instance), ctrl.get_input_port(0))
+    builder.Connect(ctrl.get_output_port(0), plant.get_actuation_input_port(built.model_instance))
+    diagram = builder.Build()
+    sim = Simulator(diagram)
+    ResetIntegratorFromFlags(sim, integrator, max_step)
+    sim.get_mutable_integrator().set_target_accuracy(accuracy)  # ignored by fixed-step schemes
+    root = sim.get_mutable_context()
+    root.SetTime(ts[0])
+    built.set_state(root, q0, qd0)
+    pctx = plant.GetMyContextFromRoot(root)
+    cctx = ctrl.GetMyContextFromRoot(root)
+    Q, QD, TAU = (np.empty((ts.size, n)) for _ in range(3))
+    sim.Initialize()
+    for k, t in enumerate(ts):
+        if k:
+            sim.AdvanceTo(t)
+        x = plant.GetPositionsAndVelocities(pctx)
+        Q[k], QD[k] = x[:n], x[n:]
+        TAU[k] = ctrl.get_output_port(0).Eval(cctx)
+    return Q, QD, TAU

@@ -13,7 +13,7 @@ their derivatives (m, 6))``:
 
     c = motion.cubic_spline(points, t)                    # C2, natural ends (p'' = 0)
     c = motion.cubic_spline(points, t, end="clamped", d_begin=v0, d_end=v1)
-    c = motion.Helix(radius, pitch, t_begin, t_end)       # (r cos t, r sin t, h t)
+    c = motion.Helix(radius, pitch, t_begin, t_end, frame=None)   # R (r cos t, r sin t, h t) + o, frame (R, o)
     c = motion.PiecewisePolynomial(breaks, coeffs)        # coeffs (pieces, 3, degree + 1), local powers
 """
 

@@ -48,6 +48,22 @@ int main() {
   Vec6 s;
   s << 0.3, -0.2, 0.9, 0.1, 0.4, -0.5;
   double sink = 0.0;
+  // dynamics and controllers (built before counting: models own their data)
+  std::vector<LinkInertia> li(6);
+  for (int i = 0; i < 6; ++i) {
+    li[i].mass = 1.0 + i;
+    li[i].com = Vec3(0.05 * i, -0.02, 0.1);
+    li[i].inertia = Mat3(Vec3(0.02, 0.03, 0.04).asDiagonal());
+  }
+  const dynamics::Dynamics dyn(chain.with_inertias(li)), pdyn(puma.with_inertias(li));
+  const motion::Helix helix(0.2, 0.05, 0.0, 10.0);
+  const motion::FrenetMotion frenet(helix);
+  const control::PathFollowingController pfc(pdyn, frenet, 5.0, 3.0);
+  const Eigen::VectorXd q_start = Eigen::VectorXd::Constant(6, 0.3);
+  const control::JointTrajectory traj(std::vector<double>{0.0, 1.0}, 6, std::vector<double>(12, 0.1),
+                                      std::vector<double>(12, 0.0), std::vector<double>(12, 0.0));
+  const control::ComputedTorqueController ctc(pdyn, traj, 100.0, 20.0);
+  JointMatrix dA[6], B[6];
 
   const long before = g_allocs.load();
   for (int k = 0; k < 100; ++k) {
@@ -69,6 +85,12 @@ int main() {
     sink += puma.fk_cos_sin(cq, sq, &Jcs)(1, 3) + puma.fk_cos_sin(cq, sq)(2, 0) + Jcs(2, 5);
     const Mat4 Tp = puma.fk(q);
     sink += solver.solve(Tp, sols, 64) + solver.solve(Tp, sols, 64, with_ref) + sols[3];
+    sink += dyn.mass_matrix(q)(2, 3) + dyn.bias(q, qd)[1] + dyn.gravity_forces(q)[2] + dyn.inverse_dynamics(q, qd, qdd)[4];
+    sink += dyn.forward_dynamics(q, qd, qdd)[0] + dyn.kinetic_energy(q, qd) + dyn.potential_energy(q);
+    dyn.mass_matrix_derivatives(q, dA);
+    dyn.coriolis_coefficients(q, B);
+    sink += dA[2](1, 4) + B[3](0, 5);
+    sink += pfc.torque(0.1 * k, q_start, qd)[3] + pfc.errors(0.1 * k, q_start, qd).pose[0] + ctc.torque(0.01 * k, q, qd)[5];
   }
   const long allocs = g_allocs.load() - before;
   std::printf("allocations %ld sink %.6g\n", allocs, sink);

@@ -1,6 +1,8 @@
 // screwkit: everything public.
 #pragma once
 
+#include "screwkit/control.hpp"
+#include "screwkit/dynamics.hpp"
 #include "screwkit/kinematics.hpp"
 #include "screwkit/lie.hpp"
 #include "screwkit/motion.hpp"

@@ -26,6 +26,8 @@ inline constexpr int kMaxDof = 16;
 
 /// Joint-space vector (n ≤ kMaxDof) held on the stack: no heap allocation on hot paths.
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
+/// n×n joint-space matrix (mass matrix and its derivatives) held on the stack.
+using JointMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
 /// 6×n Jacobian (rows [ω; v]) held on the stack.
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxDof>;
 

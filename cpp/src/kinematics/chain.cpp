@@ -125,6 +125,8 @@ Chain::Chain(const std::vector<Twist>& screws, const Mat4& home, const std::vect
     upper_[i] = rev ? M_PI : std::numeric_limits<double>::infinity();
   }
   inertias_.assign(n, LinkInertia{});
+  damping_ = Eigen::VectorXd::Zero(n);
+  armature_ = Eigen::VectorXd::Zero(n);
 }
 
 Chain Chain::from_dh(const std::vector<DHRow>& rows, DHConvention convention, const Mat4& base_in,
@@ -207,6 +209,22 @@ Chain Chain::with_inertias(const std::vector<LinkInertia>& inertias) const {
   return c;
 }
 
+Chain Chain::with_joint_dynamics(const Eigen::VectorXd& damping, const Eigen::VectorXd& armature) const {
+  auto check = [&](const Eigen::VectorXd& v, const char* what) {
+    if (v.size() != dof())
+      throw std::invalid_argument(std::string(what) + " needs " + std::to_string(dof()) + " entries, got " + std::to_string(v.size()));
+    for (int i = 0; i < dof(); ++i)
+      if (!(std::isfinite(v[i]) && v[i] >= 0.0))
+        throw std::invalid_argument(std::string(what) + " of joint " + std::to_string(i) + " must be finite and >= 0");
+  };
+  check(damping, "damping");
+  check(armature, "armature");
+  Chain c = *this;
+  c.damping_ = damping;
+  c.armature_ = armature;
+  return c;
+}
+
 Chain Chain::with_name(std::string name) const {
   Chain c = *this;
   c.name_ = std::move(name);
@@ -275,6 +293,15 @@ inline void jacobian_column(JointType t, const Mat4& T, Eigen::Ref<Twist> col) {
 Jacobian Chain::jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4& T_base_ee) const {
   Jacobian J(6, dof());
   walk(q, T_base_ee, [&](int i, const Mat4& Ti) { jacobian_column(types_[i], Ti, J.col(i)); });
+  return J;
+}
+
+Jacobian Chain::jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4& T_base_ee, Mat4* link_poses) const {
+  Jacobian J(6, dof());
+  walk(q, T_base_ee, [&](int i, const Mat4& Ti) {
+    jacobian_column(types_[i], Ti, J.col(i));
+    link_poses[i] = Ti * link_from_joint_[i];
+  });
   return J;
 }
 

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "screwkit/lie/se3.hpp"
+
 namespace screwkit::motion {
 
 FrenetScalars frenet_scalars(const CurveJet& j) noexcept {
@@ -97,7 +99,9 @@ PiecewisePolynomial cubic_spline(const std::vector<double>& t, const std::vector
   return PiecewisePolynomial(t, std::move(coeffs));
 }
 
-Helix::Helix(double radius, double pitch, double t_begin, double t_end) : r_(radius), h_(pitch), t0_(t_begin), t1_(t_end) {
+Helix::Helix(double radius, double pitch, double t_begin, double t_end, const Mat4& frame)
+    : r_(radius), h_(pitch), t0_(t_begin), t1_(t_end), frame_(frame) {
+  if (!frame.allFinite() || !lie::is_rigid(frame)) throw std::invalid_argument("Helix: the frame must be a rigid transform");
   if (!(radius > 0.0) || !std::isfinite(radius)) throw std::invalid_argument("Helix: the radius must be positive and finite");
   if (!std::isfinite(pitch)) throw std::invalid_argument("Helix: the pitch must be finite");
   if (!(t_begin < t_end) || !std::isfinite(t_begin) || !std::isfinite(t_end))
@@ -106,8 +110,9 @@ Helix::Helix(double radius, double pitch, double t_begin, double t_end) : r_(rad
 
 CurveJet Helix::jet(double t) const noexcept {
   const double c = std::cos(t), s = std::sin(t);
-  return {Vec3(r_ * c, r_ * s, h_ * t), Vec3(-r_ * s, r_ * c, h_), Vec3(-r_ * c, -r_ * s, 0.0), Vec3(r_ * s, -r_ * c, 0.0),
-          Vec3(r_ * c, r_ * s, 0.0)};
+  const Mat3 R = frame_.topLeftCorner<3, 3>();
+  return {R * Vec3(r_ * c, r_ * s, h_ * t) + frame_.topRightCorner<3, 1>(), R * Vec3(-r_ * s, r_ * c, h_),
+          R * Vec3(-r_ * c, -r_ * s, 0.0), R * Vec3(r_ * s, -r_ * c, 0.0), R * Vec3(r_ * c, r_ * s, 0.0)};
 }
 
 }  // namespace screwkit::motion

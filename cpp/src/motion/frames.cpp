@@ -1,6 +1,6 @@
 #include "screwkit/motion/frames.hpp"
 
-#include "format.hpp"
+#include "../format.hpp"
 
 #include <algorithm>
 #include <cmath>

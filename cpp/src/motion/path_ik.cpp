@@ -1,6 +1,6 @@
 #include "screwkit/motion/path_ik.hpp"
 
-#include "format.hpp"
+#include "../format.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>

@@ -1,6 +1,6 @@
 #include "screwkit/motion/projection.hpp"
 
-#include "format.hpp"
+#include "../format.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>

@@ -53,6 +53,10 @@ class Chain {
   const Eigen::VectorXd& lower() const noexcept { return lower_; }
   const Eigen::VectorXd& upper() const noexcept { return upper_; }
   const std::vector<LinkInertia>& inertias() const noexcept { return inertias_; }
+  /// Viscous joint damping b_i (N·m·s/rad or N·s/m): the joint force −b_i q̇_i. Default 0.
+  const Eigen::VectorXd& damping() const noexcept { return damping_; }
+  /// Armature (reflected rotor inertia, kg·m² or kg) added to the mass matrix diagonal. Default 0.
+  const Eigen::VectorXd& armature() const noexcept { return armature_; }
   const std::string& name() const noexcept { return name_; }
 
   /// A copy with joint limits (default: [−π, π] revolute, (−∞, ∞) prismatic). Throws
@@ -61,6 +65,8 @@ class Chain {
   /// A copy with link inertias (mass ≥ 0, symmetric positive semi-definite inertia obeying the
   /// triangle inequality, zero inertia when the mass is zero). Throws std::invalid_argument otherwise.
   Chain with_inertias(const std::vector<LinkInertia>& inertias) const;
+  /// A copy with joint damping and armature (n each, finite, ≥ 0). Throws std::invalid_argument otherwise.
+  Chain with_joint_dynamics(const Eigen::VectorXd& damping, const Eigen::VectorXd& armature) const;
   /// A copy with a name.
   Chain with_name(std::string name) const;
 
@@ -72,6 +78,8 @@ class Chain {
   Jacobian jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   /// Body Jacobian J_b = Ad(T_base_ee⁻¹) J_s: twist of the end effector in its own frame.
   Jacobian jacobian_body(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// J_s, T_base_ee and the link poses T_base_Li(q) (into link_poses[0..n-1]) in one pass.
+  Jacobian jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4& T_base_ee, Mat4* link_poses) const;
   /// Space Jacobian and end-effector pose in one pass.
   Jacobian jacobian_space(const Eigen::Ref<const Eigen::VectorXd>& q, Mat4& T_base_ee) const;
   /// T_base_ee (and J_s into *J_space when given) at the joint angles with cosines cos_q[i] and
@@ -109,6 +117,7 @@ class Chain {
   std::vector<Mat4> link_frames_;
   Eigen::VectorXd lower_, upper_;
   std::vector<LinkInertia> inertias_;
+  Eigen::VectorXd damping_, armature_;
   std::string name_;
   std::vector<Mat4> steps_;            // L_1 … L_{n+1}
   std::vector<Mat4> link_from_joint_;  // J_i⁻¹ T_base_Li(0)

@@ -63,20 +63,22 @@ PiecewisePolynomial cubic_spline(const std::vector<double>& t, const std::vector
                                  SplineEnd end = SplineEnd::Natural, const Vec3& d_begin = Vec3::Zero(),
                                  const Vec3& d_end = Vec3::Zero());
 
-/// The circular helix p(t) = (r cos t, r sin t, h t) about z on [t_begin, t_end]:
-/// v = √(r² + h²), κ = r / (r² + h²), τ = h / (r² + h²).
+/// The circular helix p(t) = R (r cos t, r sin t, h t) + o about the z axis of the frame (R, o)
+/// (default: the base frame) on [t_begin, t_end]: v = √(r² + h²), κ = r / (r² + h²), τ = h / (r² + h²).
 class Helix : public Curve {
  public:
-  /// r > 0, finite h, t_begin < t_end. Throws std::invalid_argument otherwise.
-  Helix(double radius, double pitch, double t_begin, double t_end);
+  /// r > 0, finite h, t_begin < t_end, a rigid frame. Throws std::invalid_argument otherwise.
+  Helix(double radius, double pitch, double t_begin, double t_end, const Mat4& frame = Mat4::Identity());
   CurveJet jet(double t) const noexcept override;
   double t_begin() const noexcept override { return t0_; }
   double t_end() const noexcept override { return t1_; }
   double radius() const noexcept { return r_; }
   double pitch() const noexcept { return h_; }
+  const Mat4& frame() const noexcept { return frame_; }
 
  private:
   double r_, h_, t0_, t1_;
+  Mat4 frame_;
 };
 
 }  // namespace screwkit::motion

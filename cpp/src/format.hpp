@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-namespace screwkit::motion::detail {
+namespace screwkit::detail {
 
 /// x with 10 significant digits.
 inline std::string num(double x) {
@@ -13,4 +13,4 @@ inline std::string num(double x) {
   return buf;
 }
 
-}  // namespace screwkit::motion::detail
+}  // namespace screwkit::detail
