@@ -88,3 +88,19 @@ def test_cpp_controller_reaches_goal_and_agrees_with_python_fk(controller_output
     goal = chain.fk([0.6, -0.1, 0.5, -0.4, 0.9, 0.2])
     np.testing.assert_allclose(T, goal, atol=1e-11)
     assert controller_output["steps"][0] < 2000
+
+
+def test_cpp_path_following_torque_loop(controller_output):
+    """The example's 1 kHz torque loop ends on the path, and its last torque is what the Python API
+    computes for the same model, motion and state."""
+    from screwkit import control, dynamics, motion
+
+    pos, rot = controller_output["path_error"]
+    assert pos < 1e-4 and rot < 1e-4
+    m = np.array([10.0, 8.0, 4.0, 1.0, 0.5, 0.2])
+    chain = puma().with_inertias(m, np.tile([0.0, 0.0, 0.02], (6, 1)), 0.002 * m[:, None, None] * np.eye(3))
+    path = motion.FrenetMotion(motion.Helix(0.45, 0.05, 0.0, 4.0))
+    law = control.PathFollowingController(dynamics.Dynamics(chain), path, 20.0, 10.0)
+    t = controller_output["path_t"][0]
+    tau = law.torque(t, controller_output["path_q"], controller_output["path_qd"])
+    np.testing.assert_allclose(tau, controller_output["path_tau"], rtol=1e-12, atol=1e-12)

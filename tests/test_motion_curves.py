@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
 
-from screwkit import motion
+from screwkit import lie, motion
 
 
 def _points(rng, m):
@@ -122,3 +122,18 @@ def test_bad_input():
         motion.PiecewisePolynomial([0.0, 1.0], np.zeros((2, 3, 4)))
     with pytest.raises(ValueError):
         motion.cubic_spline(P, t).jets([0.0, np.inf])
+
+
+def test_helix_in_a_frame():
+    """Helix(frame=F): p = R p_0 + o, derivatives rotated; the Frenet scalars do not change."""
+    rng = np.random.default_rng(2)
+    F = lie.exp_se3(rng.normal(size=6))
+    a, b = motion.Helix(0.4, 0.1, -1.0, 3.0), motion.Helix(0.4, 0.1, -1.0, 3.0, frame=F)
+    ts = np.linspace(-1.0, 3.0, 17)
+    Ja, Jb = a.jets(ts), b.jets(ts)
+    np.testing.assert_allclose(Jb[:, 0], Ja[:, 0] @ F[:3, :3].T + F[:3, 3], atol=1e-14)
+    np.testing.assert_allclose(Jb[:, 1:], Ja[:, 1:] @ F[:3, :3].T, atol=1e-14)
+    np.testing.assert_allclose(b.frenet_scalars(ts), a.frenet_scalars(ts), rtol=1e-12)
+    np.testing.assert_allclose(b.frame, F, atol=0)
+    with pytest.raises(ValueError, match="rotation|rigid"):
+        motion.Helix(0.4, 0.1, 0.0, 1.0, frame=np.diag([1.0, 1.0, 2.0, 1.0]))

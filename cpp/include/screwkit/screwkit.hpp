@@ -3,6 +3,8 @@
 
 #include "screwkit/control.hpp"
 #include "screwkit/dynamics.hpp"
+#include "screwkit/ik.hpp"
 #include "screwkit/kinematics.hpp"
 #include "screwkit/lie.hpp"
 #include "screwkit/motion.hpp"
+#include "screwkit/poly.hpp"

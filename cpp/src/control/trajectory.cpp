@@ -22,7 +22,7 @@ JointTrajectory::JointTrajectory(std::vector<double> t, int n, std::vector<doubl
     throw std::invalid_argument("JointTrajectory: q, qd and qdd need one row of n values per knot");
   for (std::size_t k = 0; k < m; ++k) {
     if (!std::isfinite(t_[k])) throw std::invalid_argument("JointTrajectory: knot times must be finite");
-    if (k > 0 && !(t_[k] > t_[k - 1])) throw std::invalid_argument("JointTrajectory: knot times must increase strictly");
+    if (k > 0 && !(t_[k] > t_[k - 1])) throw std::invalid_argument("JointTrajectory: knot times must be strictly increasing");
   }
   for (const std::vector<double>* v : {&q_, &qd_, &qdd_})
     for (double x : *v)
