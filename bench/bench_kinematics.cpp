@@ -1,5 +1,6 @@
-// Side-by-side micro-benchmarks: screwkit vs Pinocchio on the same 6-DOF arm (PUMA 560, standard DH)
-// in the same process. See bench/README.md for what is timed and how.
+// Side-by-side micro-benchmarks: screwkit vs Pinocchio on the same 6-DOF arm (PUMA 560, standard DH,
+// with link inertias) in the same process: kinematics, dynamics (mass matrix, inverse and forward
+// dynamics) and screwkit's path-following controller. See bench/README.md for what is timed and how.
 //
 // Harness (harness.hpp, shared with bench_ik.cpp): every operation is a batch of K calls on
 // pre-generated random inputs (cycled through a pool of 1024), timed with std::chrono::steady_clock;
@@ -27,15 +28,22 @@
 #include <vector>
 
 #include "harness.hpp"
+#include "screwkit/control/controllers.hpp"
+#include "screwkit/dynamics/dynamics.hpp"
 #include "screwkit/kinematics/chain.hpp"
 #include "screwkit/lie/se3.hpp"
+#include "screwkit/motion/curve.hpp"
+#include "screwkit/motion/frames.hpp"
 
 #ifndef SCREWKIT_BENCH_PINOCCHIO
 #define SCREWKIT_BENCH_PINOCCHIO 0
 #endif
 
 #if SCREWKIT_BENCH_PINOCCHIO
+#include "pinocchio/algorithm/aba.hpp"
+#include "pinocchio/algorithm/crba.hpp"
 #include "pinocchio/algorithm/frames.hpp"
+#include "pinocchio/algorithm/rnea.hpp"
 #include "pinocchio/algorithm/jacobian.hpp"
 #include "pinocchio/algorithm/kinematics.hpp"
 #include "pinocchio/multibody.hpp"
@@ -84,17 +92,27 @@ int main(int argc, char** argv) {
   const double D[6] = {0, 0, 0.15005, 0.4318, 0, 0};
   std::vector<DHRow> rows;
   for (int i = 0; i < 6; ++i) rows.push_back(DHRow{A[i], ALPHA[i], D[i], 0.0, JointType::Revolute});
-  const Chain chain = Chain::from_dh(rows, DHConvention::Standard);
+  // link inertias (in DH frame i): masses of the PUMA 560's links, COMs off every axis, full inertias
+  const double MASS[6] = {13.0, 17.4, 4.8, 0.82, 0.34, 0.09};
+  std::vector<LinkInertia> links(6);
+  for (int i = 0; i < 6; ++i) {
+    links[i].mass = MASS[i];
+    links[i].com = Vec3(0.02 * (i + 1), -0.01 * i, 0.03);
+    links[i].inertia << 0.02, 0.001, 0.0, 0.001, 0.03, 0.002, 0.0, 0.002, 0.025;
+    links[i].inertia *= MASS[i] / 10.0;
+  }
+  const Chain chain = Chain::from_dh(rows, DHConvention::Standard).with_inertias(links);
   const int n = chain.dof();
+  const dynamics::Dynamics dyn(chain);  // gravity (0, 0, −9.81), Pinocchio's default
 
   // ---- pre-generated random inputs (fixed seed) -------------------------------------------------
   std::mt19937_64 rng(20240601);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
-  std::vector<Eigen::VectorXd> Q(kPool, Eigen::VectorXd(n));
+  std::vector<Eigen::VectorXd> Q(kPool, Eigen::VectorXd(n)), QD(kPool, Eigen::VectorXd(n)), QDD(kPool, Eigen::VectorXd(n));
   std::vector<Twist> S(kPool);  // twists [ω; v], |ω| < π
   std::vector<Mat4> T(kPool);   // poses exp_se3(S)
   for (std::size_t k = 0; k < kPool; ++k) {
-    for (int j = 0; j < n; ++j) Q[k][j] = pi * U(rng);
+    for (int j = 0; j < n; ++j) Q[k][j] = pi * U(rng), QD[k][j] = 2.0 * U(rng), QDD[k][j] = 5.0 * U(rng);
     Vec3 w(U(rng), U(rng), U(rng));
     w *= (0.05 + 0.9 * pi * std::abs(U(rng))) / w.norm();
     S[k] << w, Vec3(U(rng), U(rng), U(rng));
@@ -144,6 +162,39 @@ int main(int argc, char** argv) {
         do_not_optimize(J);
       }));
 
+  add("mass matrix A(q)", "screwkit", make_batch([&](std::size_t i) {
+        JointMatrix r = dyn.mass_matrix(Q[i]);
+        do_not_optimize(r);
+      }));
+  add("inverse dynamics (Newton–Euler, gravity)", "screwkit", make_batch([&](std::size_t i) {
+        JointVector r = dyn.inverse_dynamics(Q[i], QD[i], QDD[i]);
+        do_not_optimize(r);
+      }));
+  add("forward dynamics", "screwkit", make_batch([&](std::size_t i) {
+        JointVector r = dyn.forward_dynamics(Q[i], QD[i], QDD[i]);
+        do_not_optimize(r);
+      }));
+  // The path-following law (Selig & Wu eq. 35 + gravity + pose term) along a Frenet motion on a
+  // helix, at states near the path: the motion sample, one kinematic pass, a 6×6 LU, Newton–Euler.
+  const motion::Helix helix(0.45, 0.05, 0.0, 4.0);
+  const motion::FrenetMotion frenet(helix);
+  const control::PathFollowingController law(dyn, frenet, 20.0, 10.0);
+  std::vector<double> t_path(kPool);
+  std::vector<Eigen::VectorXd> q_path(kPool, Eigen::VectorXd(n));
+  {
+    Eigen::VectorXd q0(n);
+    q0 << 0.34, 1.06, 2.64, 0.21, 2.61, 1.41;  // near the path at t = 0 (a closed-form IK branch)
+    for (std::size_t k = 0; k < kPool; ++k) {
+      t_path[k] = 4.0 * k / kPool;
+      q_path[k] = q0 + 0.05 * Eigen::VectorXd::NullaryExpr(n, [&] { return U(rng); });
+      q_path[k][0] += t_path[k];  // joint 1 turns with the helix
+    }
+  }
+  add("path-following controller torque (eq. 35)", "screwkit", make_batch([&](std::size_t i) {
+        JointVector r = law.torque(t_path[i], q_path[i], QD[i]);
+        do_not_optimize(r);
+      }));
+
 #if SCREWKIT_BENCH_PINOCCHIO
   // ---- Pinocchio: the same arm. Joint i is a revolute-z joint in DH frame i-1 (standard DH: joint
   // i turns about z_{i-1}), so joint i+1 is placed at Rz(θoff_i) Tz(d_i) Tx(a_i) Rx(α_i) in joint
@@ -162,6 +213,15 @@ int main(int argc, char** argv) {
   }
   const pinocchio::FrameIndex ee =
       model.addFrame(pinocchio::Frame("ee", parent, place, pinocchio::OP_FRAME));
+  // link i's inertia, given in DH frame i = (joint i's frame) · dh_place(a_i, α_i, d_i, 0)
+  for (int j = 0; j < n; ++j) {
+    const SE3 M = dh_place(A[j], ALPHA[j], D[j], 0.0);
+    const Mat3 R = M.rotation();
+    model.appendBodyToJoint(static_cast<pinocchio::JointIndex>(j + 1),
+                            pinocchio::Inertia(links[j].mass, R * links[j].com + M.translation(),
+                                               R * links[j].inertia * R.transpose()),
+                            SE3::Identity());
+  }
   pinocchio::Data data(model);
   const pinocchio::JointIndex jlast = parent;
   pinocchio::Data::Matrix6x Jp = pinocchio::Data::Matrix6x::Zero(6, model.nv);
@@ -173,8 +233,15 @@ int main(int argc, char** argv) {
   }
 
   // ---- cross-check: same kinematics, same conventions (up to the [v; ω] row order) -------------
-  double err_fk = 0, err_js = 0, err_jb = 0, err_exp = 0, err_log = 0;
+  double err_fk = 0, err_js = 0, err_jb = 0, err_exp = 0, err_log = 0, err_dyn = 0;
   for (std::size_t k = 0; k < kPool; ++k) {
+    pinocchio::crba(model, data, Q[k]);
+    data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
+    err_dyn = std::max(err_dyn, (dyn.mass_matrix(Q[k]) - data.M).cwiseAbs().maxCoeff());
+    err_dyn = std::max(err_dyn, (dyn.inverse_dynamics(Q[k], QD[k], QDD[k]) - pinocchio::rnea(model, data, Q[k], QD[k], QDD[k]))
+                                    .cwiseAbs().maxCoeff());
+    err_dyn = std::max(err_dyn, (dyn.forward_dynamics(Q[k], QD[k], QDD[k]) - pinocchio::aba(model, data, Q[k], QD[k], QDD[k]))
+                                    .cwiseAbs().maxCoeff());
     pinocchio::forwardKinematics(model, data, Q[k]);
     pinocchio::updateFramePlacement(model, data, ee);
     Mat4 Tpin = data.oMf[ee].toHomogeneousMatrix();
@@ -225,6 +292,18 @@ int main(int argc, char** argv) {
         pinocchio::getFrameJacobian(model, data, ee, pinocchio::LOCAL, Jp);
         do_not_optimize(Jp);
       }));
+  add("mass matrix A(q)", "pinocchio", make_batch([&](std::size_t i) {
+        const auto& r = pinocchio::crba(model, data, Q[i]);  // upper triangle
+        do_not_optimize(r);
+      }));
+  add("inverse dynamics (Newton–Euler, gravity)", "pinocchio", make_batch([&](std::size_t i) {
+        const auto& r = pinocchio::rnea(model, data, Q[i], QD[i], QDD[i]);
+        do_not_optimize(r);
+      }));
+  add("forward dynamics", "pinocchio", make_batch([&](std::size_t i) {
+        const auto& r = pinocchio::aba(model, data, Q[i], QD[i], QDD[i]);
+        do_not_optimize(r);
+      }));
   add("computeJointJacobians alone (data.J, WORLD)", "pinocchio", make_batch([&](std::size_t i) {
         const auto& r = pinocchio::computeJointJacobians(model, data, Q[i]);
         do_not_optimize(r);
@@ -245,8 +324,8 @@ int main(int argc, char** argv) {
   std::printf("- check: screwkit fk vs the DH product, max |diff| = %.2e\n", err_dh);
 #if SCREWKIT_BENCH_PINOCCHIO
   std::printf("- check vs Pinocchio (max |diff| over %zu random inputs): ee pose %.2e, space/WORLD Jacobian %.2e, "
-              "body/LOCAL Jacobian %.2e, exp6 %.2e, log6 %.2e\n",
-              kPool, err_fk, err_js, err_jb, err_exp, err_log);
+              "body/LOCAL Jacobian %.2e, exp6 %.2e, log6 %.2e; crba, rnea, aba %.2e\n",
+              kPool, err_fk, err_js, err_jb, err_exp, err_log, err_dyn);
   std::printf("- Pinocchio %s\n", PINOCCHIO_VERSION);
 #endif
   std::printf("- Eigen %d.%d.%d; compiled with GCC %s; SIMD in use: %s\n\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
@@ -281,7 +360,7 @@ int main(int argc, char** argv) {
                   ratio.c_str());
   }
 #if SCREWKIT_BENCH_PINOCCHIO
-  const double worst = std::max({err_fk, err_js, err_jb, err_exp, err_log, err_dh});
+  const double worst = std::max({err_fk, err_js, err_jb, err_exp, err_log, err_dh, err_dyn});
   if (!(worst < 1e-9)) {
     std::fprintf(stderr, "bench_kinematics: screwkit and Pinocchio disagree (max |diff| %.3e)\n", worst);
     return 1;

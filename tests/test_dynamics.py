@@ -180,3 +180,33 @@ def test_bad_input():
         robots.get("puma560").with_joint_dynamics(damping=-np.ones(6))
     with pytest.raises(ValueError, match="armature"):
         robots.get("puma560").with_joint_dynamics(armature=np.ones(5))
+
+
+def test_joint_dynamics_round_trip_through_drake():
+    """Damping and armature survive plant_from_chain -> chain_from_plant (joint damping, actuator
+    rotor inertia at gear ratio 1)."""
+    from screwkit.drake import chain_from_plant
+
+    chain = with_random_joint_dynamics(robots.get("ur5"), 21)
+    built = plant_from_chain(chain)
+    back = chain_from_plant(built.plant, built.plant.world_frame(), built.ee_frame)
+    assert np.allclose(back.damping, chain.damping, rtol=1e-15) and np.allclose(back.armature, chain.armature, rtol=1e-15)
+    q, qd, qdd = (np.random.default_rng(2).normal(size=6) for _ in range(3))
+    assert rel_err(dynamics.Dynamics(back).inverse_dynamics(q, qd, qdd), dynamics.Dynamics(chain).inverse_dynamics(q, qd, qdd)) < 1e-12
+
+
+def test_urdf_damping(tmp_path):
+    from screwkit.drake import chain_from_urdf
+
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text("""<robot name="arm">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="2"/><origin xyz="0.1 0 0"/><inertia ixx="0.01" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><mass value="1"/><origin xyz="0.2 0 0"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="10" velocity="1"/><dynamics damping="0.7"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.3 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="10" velocity="1"/><dynamics damping="0.2"/></joint>
+</robot>""")
+    chain = chain_from_urdf(urdf, "base", "l2")
+    assert np.allclose(chain.damping, [0.7, 0.2]) and np.array_equal(chain.armature, [0.0, 0.0])

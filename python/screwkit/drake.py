@@ -396,7 +396,9 @@ def chain_from_plant(plant, base_frame, tip_frame, context=None, *, name: Option
       downstream of joint i, ``T_base_Li(0)``;
     * per link the mass, centre of mass (in ``L_i``) and rotational inertia about it (in ``L_i``)
       of the rigid group of all bodies welded to that body (``plant.GetBodiesWeldedTo``);
-    * joint limits from the joints' position limits.
+    * joint limits from the joints' position limits;
+    * joint damping from the joints' default damping, armature from the reflected inertia
+      (gear ratio² × rotor inertia) of the actuators driving them (0 without one).
 
     ``plant`` must be finalized. ``context`` may be the plant's context or a root (diagram)
     context containing it.
@@ -421,7 +423,11 @@ def chain_from_plant(plant, base_frame, tip_frame, context=None, *, name: Option
         ctx, JacobianWrtVariable.kV, tip_frame, p_TipBase, base_frame, base_frame
     )
     types = ""
-    screws, frames, lower, upper = [], [], [], []
+    screws, frames, lower, upper, damping, armature = [], [], [], [], [], []
+    reflected = {}
+    for a in plant.GetJointActuatorIndices():
+        act = plant.get_joint_actuator(a)
+        reflected[act.joint().index()] = act.default_gear_ratio() ** 2 * act.default_rotor_inertia()
     masses, coms, inertias = [], [], []
     for joint, body_index in moving:
         kind = _MOVING_TYPES[joint.type_name()]
@@ -446,6 +452,8 @@ def chain_from_plant(plant, base_frame, tip_frame, context=None, *, name: Option
         frames.append(plant.CalcRelativeTransform(ctx, base_frame, L).GetAsMatrix4())
         lower.append(float(joint.position_lower_limits()[0]))
         upper.append(float(joint.position_upper_limits()[0]))
+        damping.append(float(joint.default_damping()))
+        armature.append(float(reflected.get(joint.index(), 0.0)))
 
         # composite inertia of the rigid group, about L's origin, in L
         m_tot, first, I_o = 0.0, np.zeros(3), np.zeros((3, 3))
@@ -476,6 +484,8 @@ def chain_from_plant(plant, base_frame, tip_frame, context=None, *, name: Option
         masses=np.array(masses),
         coms=np.array(coms),
         inertias=np.array(inertias),
+        damping=np.array(damping),
+        armature=np.array(armature),
         name=name,
     )
 

@@ -30,7 +30,8 @@ namespace {
 inline Wrench coad_minus(const Twist& V, const Wrench& P) noexcept {
   const Vec3 w = V.head<3>(), v = V.tail<3>(), M = P.head<3>(), F = P.tail<3>();
   Wrench out;
-  out << w.cross(M) + v.cross(F), w.cross(F);
+  out.head<3>() = w.cross(M) + v.cross(F);
+  out.tail<3>() = w.cross(F);
   return out;
 }
 
@@ -70,7 +71,7 @@ KinematicState Dynamics::state(const Eigen::Ref<const Eigen::VectorXd>& q) const
 JointMatrix Dynamics::mass_matrix(const KinematicState& st) const noexcept {
   const int n = dof();
   JointMatrix A(n, n);
-  BodyInertia C;
+  BodyInertia C = BodyInertia::zero();
   for (int j = n - 1; j >= 0; --j) {
     C += st.links[j];
     const Wrench F = C * Twist(st.S.col(j));

@@ -14,15 +14,18 @@ Mat6 spatial_inertia(double mass, const Vec3& com, const Mat3& inertia_com) noex
 
 /// A rigid body's inertia in the base frame: mass m, first moment h = m c (c the centre of mass) and
 /// rotational inertia I_o about the base origin. Sums of bodies are composite bodies.
+/// Uninitialised by default (arrays of them sit in hot paths); zero() is the empty body.
 struct BodyInertia {
-  double m = 0.0;
-  Vec3 h = Vec3::Zero();
-  Mat3 I = Mat3::Zero();
+  double m;
+  Vec3 h;
+  Mat3 I;
+  static BodyInertia zero() noexcept { return {0.0, Vec3::Zero(), Mat3::Zero()}; }
   /// Momentum wrench N V = [I_o ω + h × v; m v − h × ω].
   Wrench operator*(const Twist& V) const noexcept {
     const Vec3 w = V.head<3>(), v = V.tail<3>();
     Wrench out;
-    out << I * w + h.cross(v), m * v - h.cross(w);
+    out.head<3>() = I * w + h.cross(v);
+    out.tail<3>() = m * v - h.cross(w);
     return out;
   }
   BodyInertia& operator+=(const BodyInertia& o) noexcept {
