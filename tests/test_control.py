@@ -74,6 +74,12 @@ def pose_errors(chain, mo, ts, Q):
     return np.array(pos), np.array(rot)
 
 
+def puma_kinematics():
+    """The PUMA 560's kinematics without inertias."""
+    return sk.Chain.from_dh([0, 0.4318, 0.0203, 0, 0, 0], [np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0],
+                            [0, 0, 0.15005, 0.4318, 0, 0])
+
+
 def bracket(a, b):
     w1, v1, w2, v2 = a[:3], a[3:], b[:3], b[3:]
     return np.r_[np.cross(w1, w2), np.cross(w1, v2) - np.cross(w2, v1)]
@@ -110,18 +116,10 @@ def test_torque_is_equation_35(arm):
             assert np.abs(got - tau35).max() <= 1e-9 * (1 + np.abs(tau35).max())
             # gravity compensation adds -tau_g
             assert np.allclose(cg.torque(t, q, qd) - got, -model.gravity_forces(q), rtol=0, atol=1e-9)
-            # the errors are consistent: z_ref - z = (q - z) + k_pose zeta, here k_pose = 0
+            # the reported errors: q - z with z = J_s qd, and the pose error zeta with exp(zeta) = g T^-1
             v, r, zeta = c0.errors(t, q, qd)
-            assert np.allclose(v, qdes - S.T @ qd) and np.array_equal(v, r)
-            assert np.allclose(lie.exp_se3(zeta), mo.sample([t])[0][0] @ np.linalg.inv(chain.fk(q)))
-
-
-def test_pose_term_reference():
-    chain, mo, _, q0, tr = setup("puma560", "frenet_helix")
-    c = control.PathFollowingController(dynamics.Dynamics(chain), mo, 5.0, k_pose=2.5)
-    q, qd = start_state(chain, mo, q0)
-    v, r, zeta = c.errors(0.3, q, qd)
-    assert np.allclose(r - v, 2.5 * zeta, rtol=0, atol=1e-13)
+            assert np.allclose(v, qdes - S.T @ qd, atol=1e-12) and np.array_equal(v, r)
+            assert np.allclose(lie.exp_se3(zeta), mo.sample([t])[0][0] @ np.linalg.inv(chain.fk(q)), atol=1e-12)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -163,6 +161,13 @@ def test_drake_pose_converges_with_pose_term(arm, path):
     after = ts >= 2.5
     assert pos[after].max() < 1e-4 and rot[after].max() < 1e-4, (pos[after].max(), rot[after].max())
     assert np.all(np.isfinite(TAU))
+    # the reference error z_ref - z (z_ref = q + k zeta, its derivative by dexp_zeta^-1) decays at
+    # exactly lambda: an approximate zeta' (e.g. 0, or q - z) would break this, not the pose test
+    ts = np.linspace(0.0, 0.7, 36)
+    Q, QD, _ = skd.simulate(chain, c, q, qd, ts, accuracy=1e-11)
+    e = np.array([np.linalg.norm(c.errors(t, a, b)[1]) for t, a, b in zip(ts, Q, QD)])
+    rate, used = fitted_rate(ts, e)
+    assert used >= 30 and abs(rate - 10.0) <= 0.01 * 10.0, (rate, used)
 
 
 @pytest.mark.parametrize("scale", [0.9, 1.1])
@@ -239,14 +244,20 @@ def test_quintic_hermite_is_exact_on_quintics_and_c2():
     for d in range(3):
         want = np.array([P.polyval(ts, P.polyder(coef[:, j], d)) for j in range(3)]).T
         assert np.allclose(got[d], want, rtol=0, atol=1e-11 * (1 + np.abs(want).max()))
-    # random knot data: C2 at the inner knots, at rest outside
-    tr = control.JointTrajectory(t, rng.normal(size=(4, 2)), rng.normal(size=(4, 2)), rng.normal(size=(4, 2)))
+    # random knot data: C2 at the inner knots, the knot values at the ends, nothing outside
+    Qk, QDk, QDDk = rng.normal(size=(4, 2)), rng.normal(size=(4, 2)), rng.normal(size=(4, 2))
+    tr = control.JointTrajectory(t, Qk, QDk, QDDk)
     for tk in t[1:-1]:
         left, right = tr.sample([tk - 1e-9]), tr.sample([tk + 1e-9])
         for d in range(3):
             assert np.allclose(left[d], right[d], atol=1e-6)
-    q, qd, qdd = tr.sample([-1.0, 5.0])
-    assert np.allclose(q, tr.sample([0.0, 2.0])[0]) and not qd.any() and not qdd.any()
+    q, qd, qdd = tr.sample(t)
+    assert np.allclose(q, Qk, atol=1e-14) and np.allclose(qd, QDk, atol=1e-13) and np.allclose(qdd, QDDk, atol=1e-12)
+    for bad in (-1.0, 2.5):
+        with pytest.raises(ValueError, match="outside"):
+            tr.sample([bad])
+    with pytest.raises(ValueError, match="NaN"):
+        tr.sample([np.nan])
 
 
 def test_trajectory_from_motion():
@@ -290,3 +301,16 @@ def test_bad_input():
         control.ComputedTorqueController(model, control.JointTrajectory([0, 1], np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((2, 2))), 1.0, 1.0)
     with pytest.raises(ValueError, match="increasing"):
         skd.simulate(chain, c, q0, np.zeros(6), [0.0, 0.0])
+    with pytest.raises(ValueError, match="t must be finite"):
+        c.torque(np.nan, q0, np.zeros(6))
+    with pytest.raises(ValueError, match="outside"):  # past the end of the path
+        c.torque(mo.t_end + 0.5, q0, np.zeros(6))
+    with pytest.raises(ValueError, match="no mass"):
+        control.PathFollowingController(dynamics.Dynamics(puma_kinematics()), mo, 1.0)
+    with pytest.raises(ValueError, match="no mass"):
+        control.ComputedTorqueController(dynamics.Dynamics(puma_kinematics()), tr, 1.0, 1.0)
+    with pytest.raises(ValueError, match="1e8 steps"):  # not one giant step, not hours of RK4
+        control.simulate(model, c, q0, np.zeros(6), [0.0, 1.0], dt=1e-300)
+    ctc = control.ComputedTorqueController(model, tr, 1.0, 1.0)
+    with pytest.raises(ValueError, match="outside"):
+        ctc.torque(tr.knots[-1] + 1.0, q0, np.zeros(6))

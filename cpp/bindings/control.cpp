@@ -27,7 +27,7 @@ void bind_control(py::module_& m) {
 
   py::class_<JointTrajectory>(m, "JointTrajectory", R"doc(
 A joint trajectory through knots (t_k, q_k, qd_k, qdd_k): piecewise quintic Hermite (C2, exact at
-the knots); before the first and after the last knot it holds that knot at rest.)doc")
+the knots), defined between the first and the last knot (ValueError outside).)doc")
       .def(py::init([](const py::handle& t, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
              const Array ta = checked(t, "t", {-1});
              const py::ssize_t m = ta.shape(0);
@@ -39,16 +39,18 @@ the knots); before the first and after the last knot it holds that knot at rest.
            arg("t"), arg("q"), arg("qd"), arg("qdd"))
       .def_static(
           "from_motion",
-          [](const Chain& chain, const motion::Motion& mo, const py::handle& t, const py::handle& q_start) {
+          [](const Chain& chain, const motion::Motion& mo, const py::handle& t, const py::handle& q_start, double min_rcond) {
             const Array ta = checked(t, "t", {-1});
             return JointTrajectory::from_motion(chain, mo, std::vector<double>(ta.data(), ta.data() + ta.shape(0)),
-                                                as_vector(q_start, "q_start", chain.dof()));
+                                                as_vector(q_start, "q_start", chain.dof()), min_rcond);
           },
-          arg("chain"), arg("motion"), arg("t"), arg("q_start"),
+          arg("chain"), arg("motion"), arg("t"), arg("q_start"), arg("min_rcond") = kDefaultMinRcond,
           "The motion's joint path by closed-form IK at the knots t (branch nearest the previous knot, "
           "from q_start), qd = J_s^-1 q, qdd = J_s^-1 (q' - J_s' qd).")
       .def_property_readonly("dof", &JointTrajectory::dof)
-      .def_property_readonly("knots", &JointTrajectory::knots)
+      .def_property_readonly("knots", [](const JointTrajectory& tr) {
+        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(tr.knots().data(), static_cast<Eigen::Index>(tr.knots().size())));
+      }, "(m,) knot times")
       .def("sample", [](const JointTrajectory& tr, const py::handle& ts) {
         const Array ta = checked(ts, "ts", {-1});
         const py::ssize_t m = ta.shape(0), n = tr.dof();
@@ -66,9 +68,10 @@ the knots); before the first and after the last knot it holds that knot at rest.
 Selig & Wu's nonlinear path-following law (eq. 35) with gravity, damping and a pose-error term:
 qdd* = J_s^-1 (z_ref' + lam (z_ref - z) - J_s' qd), tau = inverse dynamics at qdd*, with z = J_s qd,
 z_ref = q(t) + k_pose log(g(t) T(q)^-1). On the model, z_ref - z decays like exp(-lam t) and the pose
-error like exp(-min(lam, k_pose) t). Needs 6 joints; ValueError near a singularity.)doc")
+error like exp(-min(lam, k_pose) t). Needs 6 joints and a model with mass; ValueError near a
+singularity (reciprocal condition of J_s < min_rcond) and outside the motion's range.)doc")
       .def(py::init<dynamics::Dynamics, const motion::Motion&, double, double, double>(), arg("model"), arg("motion"),
-           arg("lam"), arg("k_pose") = 0.0, arg("min_rcond") = 1e-8, py::keep_alive<1, 3>())
+           arg("lam"), arg("k_pose") = 0.0, arg("min_rcond") = kDefaultMinRcond, py::keep_alive<1, 3>())
       .def_property_readonly("lam", &PathFollowingController::lambda)
       .def_property_readonly("k_pose", &PathFollowingController::k_pose)
       .def_property_readonly("model", &PathFollowingController::model)

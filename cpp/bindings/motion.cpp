@@ -133,6 +133,8 @@ void bind_motion(py::module_& m) {
       arg("points"), arg("t"), arg("end") = "natural", arg("d_begin") = py::none(), arg("d_end") = py::none(),
       "The C2 cubic spline through points (m, 3) at parameters t (m,).");
   py::class_<motion::Motion>(m, "Motion", "A rigid motion: sample(ts) -> (poses, twists, twist derivatives).")
+      .def_property_readonly("t_begin", &motion::Motion::t_begin)
+      .def_property_readonly("t_end", &motion::Motion::t_end)
       .def("sample", &samples<motion::Motion>, arg("ts"),
            "(poses (m, 4, 4), twists [w; v] = g' g^-1 (m, 6), their derivatives (m, 6)).");
   py::class_<motion::FrenetMotion, motion::Motion>(m, "FrenetMotion", py::is_final(), "Frenet-Serret motion R = [t n b] along a curve.")

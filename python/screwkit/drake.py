@@ -397,8 +397,8 @@ def chain_from_plant(plant, base_frame, tip_frame, context=None, *, name: Option
     * per link the mass, centre of mass (in ``L_i``) and rotational inertia about it (in ``L_i``)
       of the rigid group of all bodies welded to that body (``plant.GetBodiesWeldedTo``);
     * joint limits from the joints' position limits;
-    * joint damping from the joints' default damping, armature from the reflected inertia
-      (gear ratio² × rotor inertia) of the actuators driving them (0 without one).
+    * joint damping from the joints' damping, armature from the reflected inertia (gear ratio² ×
+      rotor inertia) of the actuators driving them (0 without one), both as parameters of ``context``.
 
     ``plant`` must be finalized. ``context`` may be the plant's context or a root (diagram)
     context containing it.
@@ -427,7 +427,7 @@ def chain_from_plant(plant, base_frame, tip_frame, context=None, *, name: Option
     reflected = {}
     for a in plant.GetJointActuatorIndices():
         act = plant.get_joint_actuator(a)
-        reflected[act.joint().index()] = act.default_gear_ratio() ** 2 * act.default_rotor_inertia()
+        reflected[act.joint().index()] = act.calc_reflected_inertia(ctx)
     masses, coms, inertias = [], [], []
     for joint, body_index in moving:
         kind = _MOVING_TYPES[joint.type_name()]
@@ -452,7 +452,7 @@ def chain_from_plant(plant, base_frame, tip_frame, context=None, *, name: Option
         frames.append(plant.CalcRelativeTransform(ctx, base_frame, L).GetAsMatrix4())
         lower.append(float(joint.position_lower_limits()[0]))
         upper.append(float(joint.position_upper_limits()[0]))
-        damping.append(float(joint.default_damping()))
+        damping.append(float(joint.GetDampingVector(ctx)[0]))
         armature.append(float(reflected.get(joint.index(), 0.0)))
 
         # composite inertia of the rigid group, about L's origin, in L

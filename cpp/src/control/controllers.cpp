@@ -1,6 +1,7 @@
 #include "screwkit/control/controllers.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -15,22 +16,20 @@ using dynamics::KinematicState;
 
 namespace {
 
-void check_state(int n, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) {
+void check_state(int n, double t, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  if (!std::isfinite(t)) throw std::invalid_argument("controller: t must be finite");
   if (q.size() != n || qd.size() != n)
     throw std::invalid_argument("controller: q and qd must have " + std::to_string(n) + " entries, got " +
                                 std::to_string(q.size()) + " and " + std::to_string(qd.size()));
   if (!q.allFinite() || !qd.allFinite()) throw std::invalid_argument("controller: q and qd must be finite");
 }
 
-// J̇_s θ̇ = Σ_k θ̇_k [V_{k−1}, s_k], V_{k−1} = Σ_{j<k} θ̇_j s_j (Selig & Wu §II).
-Twist jacobian_dot_times(const Jacobian& S, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
-  Twist V = Twist::Zero(), out = Twist::Zero();
-  for (int k = 0; k < S.cols(); ++k) {
-    const Twist s = S.col(k);
-    out += qd[k] * lie::bracket(V, s);
-    V += qd[k] * s;
-  }
-  return out;
+// A model with no mass and no armature would command zero torques whatever the error.
+void check_has_inertia(const Dynamics& model, const char* who) {
+  double total = model.chain().armature().sum();
+  for (const LinkInertia& li : model.chain().inertias()) total += li.mass;
+  if (!(total > 0.0))
+    throw std::invalid_argument(std::string(who) + ": the model has no mass and no armature (give the chain inertias)");
 }
 
 }  // namespace
@@ -40,6 +39,7 @@ PathFollowingController::PathFollowingController(Dynamics model, const motion::M
     : model_(std::move(model)), motion_(motion), lambda_(lambda), k_pose_(k_pose), min_rcond_(min_rcond) {
   if (model_.dof() != 6)
     throw std::invalid_argument("PathFollowingController needs a 6-joint chain (J_s square), got " + std::to_string(model_.dof()));
+  check_has_inertia(model_, "PathFollowingController");
   if (!(std::isfinite(lambda) && lambda >= 0.0)) throw std::invalid_argument("lambda must be finite and >= 0");
   if (!(std::isfinite(k_pose) && k_pose >= 0.0)) throw std::invalid_argument("k_pose must be finite and >= 0");
   if (!(min_rcond >= 0.0 && min_rcond < 1.0)) throw std::invalid_argument("min_rcond must be in [0, 1)");
@@ -64,7 +64,7 @@ void PathFollowingController::reference(double t, const KinematicState& st, cons
 
 JointVector PathFollowingController::torque(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                                             const Eigen::Ref<const Eigen::VectorXd>& qd) const {
-  check_state(6, q, qd);
+  check_state(6, t, q, qd);
   const KinematicState st = model_.state(q);
   Twist z, z_ref, z_ref_dot, q_des, zeta;
   reference(t, st, qd, z, z_ref, z_ref_dot, q_des, zeta);
@@ -79,7 +79,7 @@ JointVector PathFollowingController::torque(double t, const Eigen::Ref<const Eig
 
 PathErrors PathFollowingController::errors(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                                            const Eigen::Ref<const Eigen::VectorXd>& qd) const {
-  check_state(6, q, qd);
+  check_state(6, t, q, qd);
   const KinematicState st = model_.state(q);
   Twist z, z_ref, z_ref_dot, q_des, zeta;
   reference(t, st, qd, z, z_ref, z_ref_dot, q_des, zeta);
@@ -93,11 +93,12 @@ ComputedTorqueController::ComputedTorqueController(Dynamics model, const JointTr
                                 " joints, the model " + std::to_string(model_.dof()));
   if (!(std::isfinite(kp) && kp >= 0.0 && std::isfinite(kd) && kd >= 0.0))
     throw std::invalid_argument("ComputedTorqueController: kp and kd must be finite and >= 0");
+  check_has_inertia(model_, "ComputedTorqueController");
 }
 
 JointVector ComputedTorqueController::torque(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                                              const Eigen::Ref<const Eigen::VectorXd>& qd) const {
-  check_state(model_.dof(), q, qd);
+  check_state(model_.dof(), t, q, qd);
   JointVector q_d, qd_d, qdd_d;
   trajectory_.sample(t, q_d, qd_d, qdd_d);
   const JointVector qdd = qdd_d + kd_ * (qd_d - qd) + kp_ * (q_d - q);
@@ -111,9 +112,10 @@ void simulate(const Dynamics& plant, const Controller& controller, const Eigen::
   if (controller.dof() != n)
     throw std::invalid_argument("simulate: the controller has " + std::to_string(controller.dof()) + " joints, the plant " +
                                 std::to_string(n));
-  check_state(n, q0, qd0);
+  check_state(n, ts[0], q0, qd0);
   if (!(dt > 0.0 && std::isfinite(dt))) throw std::invalid_argument("simulate: dt must be finite and > 0");
   if (m < 1) throw std::invalid_argument("simulate: needs at least one output time");
+  constexpr double kMaxSteps = 1e8;  // per output interval: a bound on the run time, and on int
   for (int k = 0; k < m; ++k)
     if (!std::isfinite(ts[k]) || (k > 0 && !(ts[k] > ts[k - 1])))
       throw std::invalid_argument("simulate: ts must be finite and strictly increasing");
@@ -127,7 +129,11 @@ void simulate(const Dynamics& plant, const Controller& controller, const Eigen::
   };
   record(0, ts[0]);
   for (int k = 1; k < m; ++k) {
-    const int steps = std::max(1, static_cast<int>(std::ceil((ts[k] - ts[k - 1]) / dt - 1e-9)));
+    const double want = std::ceil((ts[k] - ts[k - 1]) / dt - 1e-9);
+    if (!(want <= kMaxSteps))
+      throw std::invalid_argument("simulate: dt = " + detail::num(dt) + " needs more than 1e8 steps between ts[" +
+                                  std::to_string(k - 1) + "] and ts[" + std::to_string(k) + "]");
+    const int steps = std::max(1, static_cast<int>(want));
     const double h = (ts[k] - ts[k - 1]) / steps;
     for (int s = 0; s < steps; ++s) {
       // step times from ts[k − 1] (no accumulated rounding), the last step ending on ts[k] exactly

@@ -29,18 +29,15 @@ JointTrajectory::JointTrajectory(std::vector<double> t, int n, std::vector<doubl
       if (!std::isfinite(x)) throw std::invalid_argument("JointTrajectory: q, qd and qdd must be finite");
 }
 
-void JointTrajectory::sample(double t, JointVector& q, JointVector& qd, JointVector& qdd) const noexcept {
+void JointTrajectory::sample(double t, JointVector& q, JointVector& qd, JointVector& qdd) const {
+  const double t0 = t_.front(), t1 = t_.back(), slack = 1e-9 * (t1 - t0);
+  if (!(t >= t0 - slack && t <= t1 + slack))
+    throw std::domain_error("JointTrajectory: t = " + detail::num(t) + " is outside the knots' [" + detail::num(t0) +
+                            ", " + detail::num(t1) + "]");
   q.resize(n_), qd.resize(n_), qdd.resize(n_);
-  const std::size_t m = t_.size();
-  if (!(t > t_.front()) || t >= t_.back()) {  // hold an end knot at rest (NaN t: the first)
-    const std::size_t k = (t >= t_.back()) ? m - 1 : 0;
-    for (int i = 0; i < n_; ++i) q[i] = q_[k * n_ + i];
-    qd.setZero(), qdd.setZero();
-    if (t == t_.front() || t == t_.back())
-      for (int i = 0; i < n_; ++i) qd[i] = qd_[k * n_ + i], qdd[i] = qdd_[k * n_ + i];
-    return;
-  }
-  const std::size_t k = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+  t = std::clamp(t, t0, t1);
+  const std::size_t k = std::min(static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()),
+                                 t_.size() - 1) - 1;
   const double h = t_[k + 1] - t_[k], u = (t - t_[k]) / h;
   for (int i = 0; i < n_; ++i) {
     // p(u) = Σ c_r u^r with p, p', p'' matching (q, h q̇, h² q̈) at u = 0 and u = 1.
@@ -55,7 +52,8 @@ void JointTrajectory::sample(double t, JointVector& q, JointVector& qd, JointVec
 }
 
 JointTrajectory JointTrajectory::from_motion(const Chain& chain, const motion::Motion& motion,
-                                             const std::vector<double>& t, const Eigen::Ref<const Eigen::VectorXd>& q_start) {
+                                             const std::vector<double>& t, const Eigen::Ref<const Eigen::VectorXd>& q_start,
+                                             double min_rcond) {
   const int n = chain.dof();
   if (n != 6) throw std::invalid_argument("JointTrajectory::from_motion needs a 6-joint chain, got " + std::to_string(n));
   if (q_start.size() != n || !q_start.allFinite()) throw std::invalid_argument("q_start must be 6 finite joint values");
@@ -83,9 +81,11 @@ JointTrajectory JointTrajectory::from_motion(const Chain& chain, const motion::M
     Mat4 T;
     const Jacobian J = chain.jacobian_space(q, T);
     const Eigen::PartialPivLU<Mat6> lu{Mat6(J)};
-    if (!(lu.rcond() > 1e-10)) throw std::domain_error("JointTrajectory::from_motion: J_s is singular at t = " + detail::num(tk));
+    if (!(lu.rcond() >= min_rcond))
+      throw std::domain_error("JointTrajectory::from_motion: J_s is singular at t = " + detail::num(tk) +
+                              " (reciprocal condition " + detail::num(lu.rcond()) + " < min_rcond)");
     const Vec6 qd = lu.solve(s.q);
-    const Vec6 qdd = lu.solve(s.q_dot - chain.screw_rates(q, qd) * qd);
+    const Vec6 qdd = lu.solve(s.q_dot - jacobian_dot_times(J, qd));
     for (int i = 0; i < n; ++i) Q.push_back(q[i]), QD.push_back(qd[i]), QDD.push_back(qdd[i]);
     prev = q;
   }

@@ -17,13 +17,6 @@ Mat6 spatial_inertia(double mass, const Vec3& com, const Mat3& inertia_com) noex
   return N;
 }
 
-Mat6 BodyInertia::matrix() const noexcept {
-  const Mat3 H = lie::hat3(h);
-  Mat6 N;
-  N << I, H, H.transpose(), m * Mat3::Identity();
-  return N;
-}
-
 namespace {
 
 // −ad(V)ᵀ P = [ω × M + v × F; ω × F]: the rate of change of a momentum P carried by the twist V.
@@ -68,8 +61,9 @@ KinematicState Dynamics::state(const Eigen::Ref<const Eigen::VectorXd>& q) const
   return st;
 }
 
-JointMatrix Dynamics::mass_matrix(const KinematicState& st) const noexcept {
+JointMatrix Dynamics::mass_matrix(const KinematicState& st) const {
   const int n = dof();
+  if (st.S.cols() != n) throw std::invalid_argument("mass_matrix: the state is not of this model (" + std::to_string(n) + " joints)");
   JointMatrix A(n, n);
   BodyInertia C = BodyInertia::zero();
   for (int j = n - 1; j >= 0; --j) {
@@ -85,8 +79,10 @@ JointMatrix Dynamics::mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& q) co
 
 JointVector Dynamics::inverse_dynamics(const KinematicState& st, const Eigen::Ref<const Eigen::VectorXd>& qd,
                                        const Eigen::Ref<const Eigen::VectorXd>& qdd, bool with_gravity,
-                                       bool with_damping) const noexcept {
+                                       bool with_damping) const {
   const int n = dof();
+  if (st.S.cols() != n || qd.size() != n || qdd.size() != n)
+    throw std::invalid_argument("inverse_dynamics: the state, qd and qdd must be of this model's " + std::to_string(n) + " joints");
   Wrench F[kMaxDof];
   Twist V = Twist::Zero(), Vd = Twist::Zero();
   if (with_gravity) Vd.tail<3>() = -gravity_;
@@ -139,8 +135,10 @@ JointVector Dynamics::forward_dynamics(const Eigen::Ref<const Eigen::VectorXd>& 
   check(tau, "tau");
   const KinematicState st = state(q);
   const Eigen::LLT<JointMatrix> llt(mass_matrix(st));
-  if (llt.info() != Eigen::Success)
-    throw std::domain_error("forward_dynamics: the mass matrix is not positive definite (massless links without armature?)");
+  const auto pivots = llt.matrixLLT().diagonal().array().square();
+  if (llt.info() != Eigen::Success || !(pivots.minCoeff() >= 1e-12 * pivots.maxCoeff()))
+    throw std::domain_error("forward_dynamics: the mass matrix is not positive definite to working precision "
+                            "(a link with no inertia about its joint axis and no armature?)");
   const JointVector zero = JointVector::Zero(dof());
   const JointVector rhs = tau - inverse_dynamics(st, qd, zero);
   return llt.solve(rhs);

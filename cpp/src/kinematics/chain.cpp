@@ -377,4 +377,14 @@ Vec3 Chain::point_acceleration(const Eigen::Ref<const Eigen::VectorXd>& q,
   return acc;
 }
 
+Twist jacobian_dot_times(const Jacobian& S, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+  Twist V = Twist::Zero(), out = Twist::Zero();
+  for (int k = 0; k < S.cols(); ++k) {
+    const Twist s = S.col(k);
+    out += qd[k] * lie::bracket(V, s);
+    V += qd[k] * s;
+  }
+  return out;
+}
+
 }  // namespace screwkit

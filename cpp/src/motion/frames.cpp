@@ -20,6 +20,10 @@ MotionSample screw_sample(const Mat3& R, const CurveJet& j, const Vec3& w, const
 }
 
 MotionSample FrenetMotion::sample(double t) const {
+  const double t0 = curve_.t_begin(), t1 = curve_.t_end();
+  if (!(t >= t0 - 1e-9 * (t1 - t0) && t <= t1 + 1e-9 * (t1 - t0)))
+    throw std::invalid_argument("FrenetMotion: t = " + detail::num(t) + " is outside the curve's [" + detail::num(t0) +
+                                ", " + detail::num(t1) + "]");
   const CurveJet j = curve_.jet(t);
   const Vec3 B = j.d1.cross(j.d2), dB = j.d1.cross(j.d3);  // ṗ × p̈ and its derivative
   const double v = j.d1.norm(), nB = B.norm();

@@ -38,10 +38,9 @@ Vec rates(const Chain& chain, const Motion& motion, double t, const Vec& y, cons
     return lu.solve(V);
   }
   const Vec rate = y.tail(n);
-  const Jacobian dJ = chain.screw_rates(theta, rate);  // dS_j/dt = Σ_{i<j} θ̇_i [S_i, S_j]
   Vec out(2 * n);
   out.head(n) = rate;
-  out.tail(n) = lu.solve(Twist(s.q_dot - dJ * rate));
+  out.tail(n) = lu.solve(Twist(s.q_dot - jacobian_dot_times(J, rate)));
   if (o.gain > 0.0) out.tail(n) += o.gain * (lu.solve(s.q) - rate);
   return out;
 }

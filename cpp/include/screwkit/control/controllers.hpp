@@ -35,12 +35,14 @@ struct PathErrors {
 /// d/dt(z_ref − z) = −λ (z_ref − z), and the body-frame pose error ξ = log(T⁻¹ g_d) = Ad(g_d)⁻¹ ζ
 /// obeys ξ̇ = −k ξ + dexp_{−ξ}⁻¹ Ad(g_d)⁻¹ (z_ref − z): a cascade of two exponentially stable
 /// systems, so the pose converges like e^{−min(λ, k) t} (for |rotation error| < π).
-/// Needs 6 joints; throws std::domain_error near a singularity (reciprocal condition of J_s below
-/// min_rcond). Keeps a reference to `motion`, which must outlive it.
+/// Needs 6 joints and a model with mass; throws std::domain_error near a singularity (reciprocal
+/// condition of J_s below min_rcond; J_s mixes rad/s and m/s rows, so it depends on the units and on
+/// where the base origin is) and outside the motion's range. Keeps a reference to `motion`, which
+/// must outlive it. torque() allocates nothing when motion.sample() does not (Frenet, Bishop).
 class PathFollowingController : public Controller {
  public:
   PathFollowingController(dynamics::Dynamics model, const motion::Motion& motion, double lambda,
-                          double k_pose = 0.0, double min_rcond = 1e-8);
+                          double k_pose = 0.0, double min_rcond = kDefaultMinRcond);
   int dof() const noexcept override { return model_.dof(); }
   JointVector torque(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& qd) const override;

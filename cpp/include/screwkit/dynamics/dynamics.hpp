@@ -1,4 +1,6 @@
-// Rigid-body dynamics of a serial chain in screw form (Selig & Wu §V, eq. 29):
+// Rigid-body dynamics of a serial chain in screw form (Selig & Wu §V, eq. 29). Base-frame
+// algorithms: accuracy is relative to the moments about the base origin, so keep the base near the
+// arm (forward dynamics loses ~1e-9 relative at 100 m from it).
 //   A_ij(θ) θ̈_j + B_ijk(θ) θ̇_j θ̇_k + b_i θ̇_i − τ_g,i(θ) = τ_i,
 // everything in the base ("space") frame: joint screws s_i(θ), link spatial inertias N_l(θ) =
 // Ad(h_l)⁻ᵀ N_l(0) Ad(h_l)⁻¹ with h_l = exp(θ_1 S_1) … exp(θ_l S_l), twists [ω; v], wrenches [M; F].
@@ -32,8 +34,6 @@ struct BodyInertia {
     m += o.m, h += o.h, I += o.I;
     return *this;
   }
-  /// The 6×6 matrix N.
-  Mat6 matrix() const noexcept;
 };
 
 /// Everything the dynamics needs from one forward-kinematics pass at θ.
@@ -59,7 +59,8 @@ class Dynamics {
 
   /// A_ij = s_iᵀ C_max(i,j) s_j + armature_i δ_ij, C_k = Σ_{l≥k} N_l (composite rigid bodies, space frame).
   JointMatrix mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& q) const;
-  JointMatrix mass_matrix(const KinematicState& st) const noexcept;
+  /// The same at a state from this model's state() (throws std::invalid_argument for another size).
+  JointMatrix mass_matrix(const KinematicState& st) const;
   /// Coriolis and centrifugal forces B_ijk θ̇_j θ̇_k = C(θ, θ̇) θ̇ (Drake's CalcBiasTerm): Newton–Euler at θ̈ = 0, no gravity.
   JointVector bias(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) const;
   /// Generalised gravity forces τ_g = −∂V/∂θ (Drake's CalcGravityGeneralizedForces).
@@ -69,11 +70,14 @@ class Dynamics {
   /// link wrenches F_l = N_l V̇_l − ad(V_l)ᵀ N_l V_l and τ_i = s_iᵀ Σ_{l≥i} F_l.
   JointVector inverse_dynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                                const Eigen::Ref<const Eigen::VectorXd>& qdd) const;
-  /// The same at a precomputed state; gravity and damping included when `with_gravity` / `with_damping`.
+  /// The same at a state from this model's state(); gravity and damping included when
+  /// `with_gravity` / `with_damping`. Throws std::invalid_argument when the sizes do not match.
   JointVector inverse_dynamics(const KinematicState& st, const Eigen::Ref<const Eigen::VectorXd>& qd,
                                const Eigen::Ref<const Eigen::VectorXd>& qdd, bool with_gravity = true,
-                               bool with_damping = true) const noexcept;
-  /// Forward dynamics θ̈ = A⁻¹ (τ − C θ̇ − b θ̇ + τ_g) (Cholesky of A).
+                               bool with_damping = true) const;
+  /// Forward dynamics θ̈ = A⁻¹ (τ − C θ̇ − b θ̇ + τ_g) (Cholesky of A). Throws std::domain_error when
+  /// A is not positive definite to working precision (smallest Cholesky pivot² < 1e-12 × largest:
+  /// e.g. a link with no inertia about its joint axis and no armature).
   JointVector forward_dynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                                const Eigen::Ref<const Eigen::VectorXd>& tau) const;
   /// Kinetic energy ½ θ̇ᵀ A θ̇ = ½ Σ_l V_lᵀ N_l V_l + ½ Σ_i armature_i θ̇_i².

@@ -123,4 +123,9 @@ class Chain {
   std::vector<Mat4> link_from_joint_;  // J_i⁻¹ T_base_Li(0)
 };
 
+/// J̇_s q̇ = Σ_{j<k} q̇_j q̇_k [S_j, S_k] = Σ_k q̇_k [V_{k−1}, S_k], V_{k−1} = Σ_{j<k} q̇_j S_j, from
+/// the current screws S (the columns of J_s(q)): the velocity-product term of Selig & Wu §II.
+Twist jacobian_dot_times(const Jacobian& S, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+
+
 }  // namespace screwkit

@@ -22,6 +22,9 @@ class Motion {
  public:
   virtual ~Motion() = default;
   virtual MotionSample sample(double t) const = 0;
+  /// The parameter range [t_begin, t_end] on which sample() is defined (outside: it throws).
+  virtual double t_begin() const noexcept = 0;
+  virtual double t_end() const noexcept = 0;
 };
 
 /// Frenet–Serret motion (§III): R = [t n b] (t = ṗ/v, b = ṗ × p̈ / |ṗ × p̈|, n = b × t), Darboux
@@ -30,8 +33,10 @@ class FrenetMotion : public Motion {
  public:
   explicit FrenetMotion(const Curve& curve) : curve_(curve) {}
   /// Throws std::invalid_argument naming t where the frame is undefined (|ṗ × p̈| ≤ 1e-9 |ṗ| |p̈|:
-  /// κ → 0, a straight stretch or an inflection).
+  /// κ → 0, a straight stretch or an inflection), or t outside the curve's range.
   MotionSample sample(double t) const override;
+  double t_begin() const noexcept override { return curve_.t_begin(); }
+  double t_end() const noexcept override { return curve_.t_end(); }
 
  private:
   const Curve& curve_;
@@ -50,6 +55,8 @@ class BishopMotion : public Motion {
   BishopMotion(const Curve& curve, const Vec3& normal0, double tol = 1e-13);
   /// Throws std::invalid_argument for t outside [t_begin, t_end].
   MotionSample sample(double t) const override;
+  double t_begin() const noexcept override { return knots_.front(); }
+  double t_end() const noexcept override { return knots_.back(); }
   /// The integration knots and n1 there (for inspection).
   const std::vector<double>& knots() const noexcept { return knots_; }
   const std::vector<Vec3>& normals() const noexcept { return normals_; }

@@ -35,6 +35,8 @@ class ProjectedMotion : public Motion {
   static ProjectedMotion from_points(std::vector<Mat4> poses, Basis basis, const std::vector<Vec3>& points);
   /// Throws std::invalid_argument naming t where det M W ≤ 0 (no nearby rotation) or t ∉ [0, 1].
   MotionSample sample(double t) const override;
+  double t_begin() const noexcept override { return 0.0; }
+  double t_end() const noexcept override { return 1.0; }
   const Mat3& W() const noexcept { return W_; }
   const Vec3& centre() const noexcept { return c_; }
 
