@@ -54,9 +54,11 @@ KinematicState Dynamics::state(const Eigen::Ref<const Eigen::VectorXd>& q) const
     BodyInertia& b = st.links[l];
     b.m = m;
     b.h = m * c;
-    b.I = R * in[l].inertia * R.transpose();
-    b.I.diagonal().array() += m * c.squaredNorm();
-    b.I.noalias() -= m * c * c.transpose();
+    // I_o = R I_c Rᵀ + m (|c|² 1 − c cᵀ), symmetric: the upper triangle, then mirrored
+    const Mat3 RI = R * in[l].inertia;
+    const double cc = c.squaredNorm();
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i <= j; ++i) b.I(i, j) = b.I(j, i) = RI.row(i).dot(R.row(j)) + m * ((i == j ? cc : 0.0) - c[i] * c[j]);
   }
   return st;
 }
