@@ -15,4 +15,6 @@ PYBIND11_MODULE(_core, m) {
   screwkit::bind::bind_dynamics(dynamics);
   auto control = m.def_submodule("control", "path-following and computed-torque controllers");
   screwkit::bind::bind_control(control);
+  auto variational = m.def_submodule("variational", "forced discrete variational integrators");
+  screwkit::bind::bind_variational(variational);
 }

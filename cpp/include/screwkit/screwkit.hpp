@@ -8,3 +8,4 @@
 #include "screwkit/lie.hpp"
 #include "screwkit/motion.hpp"
 #include "screwkit/poly.hpp"
+#include "screwkit/variational.hpp"
