@@ -88,6 +88,17 @@ qdd_d + kd (qd_d - qd) + kp (q_d - q); on the model e'' + kd e' + kp e = 0.)doc"
            arg("kp"), arg("kd"), py::keep_alive<1, 3>())
       .def_property_readonly("model", &ComputedTorqueController::model);
 
+  py::class_<OpenLoopController, Controller>(m, "OpenLoopController", py::is_final(),
+                                             "Open loop: torques interpolated linearly between samples tau (m, n) at times t (m,).")
+      .def(py::init([](const py::handle& t, const py::handle& tau) {
+             const Array ta = checked(t, "t", {-1});
+             const py::ssize_t k = ta.shape(0);
+             const Array u = checked(tau, "tau", {k, -1});
+             return OpenLoopController(std::vector<double>(ta.data(), ta.data() + k), static_cast<int>(u.shape(1)),
+                                       std::vector<double>(u.data(), u.data() + u.size()));
+           }),
+           arg("t"), arg("tau"));
+
   m.def(
       "simulate",
       [](const dynamics::Dynamics& plant, const Controller& c, const py::handle& q0, const py::handle& qd0,

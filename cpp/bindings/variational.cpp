@@ -115,22 +115,24 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
         return py::make_tuple(dense(q1), dense(p1));
       }, arg("q"), arg("p"), arg("u") = py::none(), "One step: (q1, p1); u (samples, controls) for this step.")
       .def("simulate", [](const VariationalIntegrator& vi, const py::handle& q0, const py::handle& p0, long N,
-                          const py::handle& controls) {
+                          const py::handle& controls, long every) {
         const int n = vi.dof();
         if (N < 0) throw py::value_error("N must be >= 0");
+        if (every < 1) throw py::value_error("every must be >= 1");
         const Eigen::VectorXd q = as_vector(q0, "q0", n), p = as_vector(p0, "p0", n);
         Array U;
         if (!controls.is_none()) U = checked(controls, "controls", {N, vi.samples(), vi.controls()});
-        py::array_t<double> Q = new_array<double>({N + 1, n}), P = new_array<double>({N + 1, n});
+        py::array_t<double> Q = new_array<double>({N / every + 1, n}), P = new_array<double>({N / every + 1, n});
         double *pq = Q.mutable_data(), *pp = P.mutable_data();
         const double* pu = controls.is_none() ? nullptr : U.data();
         {
           py::gil_scoped_release release;
-          vi.simulate(q, p, N, pu, pq, pp);
+          vi.simulate(q, p, N, pu, pq, pp, every);
         }
         return py::make_tuple(Q, P);
-      }, arg("q0"), arg("p0"), arg("N"), arg("controls") = py::none(),
-         "N steps from (q0, p0): (q (N+1, n), p (N+1, n)); controls (N, samples, controls) or None; GIL released.");
+      }, arg("q0"), arg("p0"), arg("N"), arg("controls") = py::none(), arg("every") = 1,
+         "N steps from (q0, p0): (q, p) at steps 0, every, 2 every, ... ((N // every + 1, n) each); controls\n"
+         "(N, samples, controls) or None; GIL released.");
 }
 
 }  // namespace screwkit::bind

@@ -10,6 +10,7 @@ simulator on screwkit's own forward dynamics.
     c.errors(t, q, qd)           # (q - z, z_ref - z, log(g T^-1)), twists [w; v]
     traj = control.JointTrajectory.from_motion(chain, motion, knots, q_start)   # closed-form IK path
     c = control.ComputedTorqueController(model, traj, kp, kd)
+    c = control.OpenLoopController(t, tau)       # torques interpolated linearly between samples
     q, qd, tau = control.simulate(plant_dynamics, c, q0, qd0, ts, dt=1e-3)      # RK4, GIL released
 
 ``model`` and ``plant_dynamics`` are :class:`screwkit.dynamics.Dynamics`; pass different ones to
@@ -22,7 +23,9 @@ from ._core import control as _control
 Controller = _control.Controller
 PathFollowingController = _control.PathFollowingController
 ComputedTorqueController = _control.ComputedTorqueController
+OpenLoopController = _control.OpenLoopController
 JointTrajectory = _control.JointTrajectory
 simulate = _control.simulate
 
-__all__ = ["Controller", "PathFollowingController", "ComputedTorqueController", "JointTrajectory", "simulate"]
+__all__ = ["Controller", "PathFollowingController", "ComputedTorqueController", "OpenLoopController", "JointTrajectory",
+           "simulate"]

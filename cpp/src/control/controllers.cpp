@@ -105,6 +105,38 @@ JointVector ComputedTorqueController::torque(double t, const Eigen::Ref<const Ei
   return model_.inverse_dynamics(model_.state(q), qd, qdd);
 }
 
+OpenLoopController::OpenLoopController(std::vector<double> t, int n, std::vector<double> tau)
+    : t_(std::move(t)), tau_(std::move(tau)), n_(n) {
+  if (n < 1 || n > kMaxDof) throw std::invalid_argument("OpenLoopController: n must be in [1, 16]");
+  if (t_.empty() || tau_.size() != t_.size() * static_cast<std::size_t>(n))
+    throw std::invalid_argument("OpenLoopController: one row of n torques per time, at least one");
+  for (std::size_t k = 0; k < t_.size(); ++k)
+    if (!std::isfinite(t_[k]) || (k > 0 && !(t_[k] > t_[k - 1])))
+      throw std::invalid_argument("OpenLoopController: times must be finite and strictly increasing");
+  for (double x : tau_)
+    if (!std::isfinite(x)) throw std::invalid_argument("OpenLoopController: torques must be finite");
+}
+
+JointVector OpenLoopController::torque(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                       const Eigen::Ref<const Eigen::VectorXd>& qd) const {
+  check_state(n_, t, q, qd);
+  const double t0 = t_.front(), t1 = t_.back(), slack = 1e-9 * std::max(t1 - t0, 1.0);
+  if (!(t >= t0 - slack && t <= t1 + slack))
+    throw std::domain_error("OpenLoopController: t = " + detail::num(t) + " is outside the samples' [" + detail::num(t0) +
+                            ", " + detail::num(t1) + "]");
+  JointVector tau(n_);
+  const std::size_t m = t_.size();
+  if (m == 1) {
+    for (int i = 0; i < n_; ++i) tau[i] = tau_[i];
+    return tau;
+  }
+  t = std::clamp(t, t0, t1);
+  const std::size_t k = std::min(static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()), m - 1) - 1;
+  const double w = (t - t_[k]) / (t_[k + 1] - t_[k]);
+  for (int i = 0; i < n_; ++i) tau[i] = (1.0 - w) * tau_[k * n_ + i] + w * tau_[(k + 1) * n_ + i];
+  return tau;
+}
+
 void simulate(const Dynamics& plant, const Controller& controller, const Eigen::Ref<const Eigen::VectorXd>& q0,
               const Eigen::Ref<const Eigen::VectorXd>& qd0, const double* ts, int m, double dt, double* q_out,
               double* qd_out, double* tau_out) {

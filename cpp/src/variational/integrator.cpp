@@ -13,7 +13,7 @@ namespace screwkit::variational {
 namespace {
 
 constexpr int kMaxStageUnknowns = 3 * kMaxDof;
-constexpr double kRounding = 4.0 * 2.220446049250313e-16;  // a Newton update this small (relative) is rounding
+constexpr double kRounding = 16.0 * 2.220446049250313e-16;  // a Newton update this small (relative) is rounding
 using StageVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStageUnknowns, 1>;
 using StageMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStageUnknowns, kMaxStageUnknowns>;
 
@@ -240,9 +240,10 @@ int VariationalIntegrator::step_prk(const Eigen::Ref<const Eigen::VectorXd>& q0,
 }
 
 long VariationalIntegrator::simulate(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& p0,
-                                     long N, const double* u, double* Q, double* P) const {
+                                     long N, const double* u, double* Q, double* P, long every) const {
   const int n = dof();
   if (N < 0) throw std::invalid_argument("simulate: N must be >= 0");
+  if (every < 1) throw std::invalid_argument("simulate: every must be >= 1");
   JointVector q = q0, p = p0, q1, p1;
   for (int i = 0; i < n; ++i) Q[i] = q[i], P[i] = p[i];
   JointVector v = L_.velocity(q0, p0);
@@ -252,7 +253,8 @@ long VariationalIntegrator::simulate(const Eigen::Ref<const Eigen::VectorXd>& q0
     iterations += step(q, p, u ? u + k * per_step : nullptr, q1, p1, k, &v);
     v = (q1 - q) / h_;  // the step's mean velocity starts the next Newton
     q = q1, p = p1;
-    for (int i = 0; i < n; ++i) Q[(k + 1) * n + i] = q[i], P[(k + 1) * n + i] = p[i];
+    if ((k + 1) % every == 0)
+      for (int i = 0; i < n; ++i) Q[(k + 1) / every * n + i] = q[i], P[(k + 1) / every * n + i] = p[i];
   }
   return iterations;
 }

@@ -79,6 +79,22 @@ class ComputedTorqueController : public Controller {
   double kp_, kd_;
 };
 
+/// Open loop: torques interpolated linearly between samples τ_k at increasing times t_k (an
+/// optimal control's replay, or zero torques for the free motion); throws std::domain_error for t
+/// outside [t_0, t_m].
+class OpenLoopController : public Controller {
+ public:
+  /// t: m ≥ 1 increasing times (one sample: that torque on [t_0, t_0]); tau: m rows of n.
+  OpenLoopController(std::vector<double> t, int n, std::vector<double> tau);
+  int dof() const noexcept override { return n_; }
+  JointVector torque(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                     const Eigen::Ref<const Eigen::VectorXd>& qd) const override;
+
+ private:
+  std::vector<double> t_, tau_;
+  int n_;
+};
+
 /// Closed loop θ̈ = FD(θ, θ̇, controller(t, θ, θ̇)) on `plant` by classical RK4 with steps ≤ dt
 /// landing on every ts[k] (increasing); writes θ, θ̇ and τ at each ts[k] (m rows of n each). A step's
 /// last stage is evaluated at the left limit of its end, so steps that end on a jump of the controller's

@@ -86,10 +86,11 @@ class VariationalIntegrator {
   /// Newton iterations used. Throws std::domain_error naming `index` when Newton does not converge.
   int step(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& p0, const double* u,
            JointVector& q1, JointVector& p1, long index = 0, const JointVector* v_guess = nullptr) const;
-  /// N steps from (q0, p0), writing q_k and p_k (N + 1 rows of n each) to Q and P; `controls`
-  /// holds N·s·m values (step-major; null: zero controls). Returns the total Newton iterations.
+  /// N steps from (q0, p0), writing q_k and p_k for k = 0, every, 2·every, … ≤ N (N / every + 1
+  /// rows of n each) to Q and P; `controls` holds N·s·m values (step-major; null: zero controls).
+  /// Returns the total Newton iterations.
   long simulate(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& p0, long N,
-                const double* controls, double* Q, double* P) const;
+                const double* controls, double* Q, double* P, long every = 1) const;
 
  private:
   int step_dl(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& p0, const double* u,
