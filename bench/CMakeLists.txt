@@ -24,6 +24,10 @@ target_link_libraries(bench_general_6r PRIVATE screwkit)
 add_executable(bench_motion bench_motion.cpp)
 target_link_libraries(bench_motion PRIVATE screwkit)
 
+# Variational integrators: µs per step against the number of links (bench_variational.py: anchors).
+add_executable(bench_variational bench_variational.cpp)
+target_link_libraries(bench_variational PRIVATE screwkit)
+
 if(SCREWKIT_BENCH_PINOCCHIO)
   if(NOT pinocchio_DIR)
     find_package(Python COMPONENTS Interpreter QUIET)

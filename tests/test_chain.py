@@ -218,7 +218,7 @@ S_REV = np.array([[0, 0, 1, 0, 0, 0.0]])
     (dict(screws=S_REV, home=np.eye(4), masses=[0.0], coms=[[0, 0, 0]], inertias=[np.eye(3)]), "zero mass"),
     (dict(screws=S_REV, home=np.eye(4), joint_types=5), "joint_types must be"),
     (dict(screws=S_REV, home=np.eye(4), joint_types=[1]), "joint_types must be"),
-    (dict(screws=np.tile(S_REV, (17, 1)), home=np.eye(4)), "1 to 16"),
+    (dict(screws=np.tile(S_REV, (25, 1)), home=np.eye(4)), "1 to 24"),
     (dict(screws=S_REV + 0j, home=np.eye(4)), "real numbers"),
 ])
 def test_bad_chain_input_raises_value_error(kwargs, msg):

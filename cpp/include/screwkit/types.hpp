@@ -22,7 +22,7 @@ using Twist = Vec6;   ///< [ω; v]
 using Wrench = Vec6;  ///< [M; F]
 
 /// Largest number of joints a Chain may have; bounds the stack storage of joint-sized results.
-inline constexpr int kMaxDof = 16;
+inline constexpr int kMaxDof = 24;
 
 /// Joint-space vector (n ≤ kMaxDof) held on the stack: no heap allocation on hot paths.
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;

@@ -107,7 +107,7 @@ JointVector ComputedTorqueController::torque(double t, const Eigen::Ref<const Ei
 
 OpenLoopController::OpenLoopController(std::vector<double> t, int n, std::vector<double> tau)
     : t_(std::move(t)), tau_(std::move(tau)), n_(n) {
-  if (n < 1 || n > kMaxDof) throw std::invalid_argument("OpenLoopController: n must be in [1, 16]");
+  if (n < 1 || n > kMaxDof) throw std::invalid_argument("OpenLoopController: n must be in [1, " + std::to_string(kMaxDof) + "]");
   if (t_.empty() || tau_.size() != t_.size() * static_cast<std::size_t>(n))
     throw std::invalid_argument("OpenLoopController: one row of n torques per time, at least one");
   for (std::size_t k = 0; k < t_.size(); ++k)

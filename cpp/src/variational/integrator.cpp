@@ -20,7 +20,7 @@ using StageMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMa
 }  // namespace
 
 JointTorques::JointTorques(int n, const Eigen::VectorXd& damping) : n_(n), b_(damping) {
-  if (n < 1 || n > kMaxDof) throw std::invalid_argument("JointTorques: 1 <= n <= 16");
+  if (n < 1 || n > kMaxDof) throw std::invalid_argument("JointTorques: 1 <= n <= " + std::to_string(kMaxDof));
   if (b_.size() == 0) b_ = Eigen::VectorXd::Zero(n);
   if (b_.size() != n || !b_.allFinite() || (b_.array() < 0.0).any())
     throw std::invalid_argument("JointTorques: damping must be n finite values >= 0");

@@ -127,7 +127,7 @@ void ChainLagrangian::eval(const Eigen::Ref<const Eigen::VectorXd>& q, const Eig
 
 HarmonicOscillator::HarmonicOscillator(double mass, double stiffness, int n) : m_(mass), k_(stiffness), n_(n) {
   if (!(mass > 0.0 && std::isfinite(mass) && std::isfinite(stiffness) && n >= 1 && n <= kMaxDof))
-    throw std::invalid_argument("HarmonicOscillator: mass > 0, finite stiffness, 1 <= n <= 16");
+    throw std::invalid_argument("HarmonicOscillator: mass > 0, finite stiffness, 1 <= n <= " + std::to_string(kMaxDof));
 }
 
 void HarmonicOscillator::eval(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
