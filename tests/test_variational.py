@@ -120,7 +120,7 @@ def test_momentum_of_the_first_joint_is_conserved(method):
     L = puma(gravity=(0.0, 0.0, -9.81))  # the PUMA's joint 1 axis is the base z axis
     q0 = np.array([0.3, -0.5, 0.4, 0.6, -0.9, 0.2])
     p0 = L.momentum(q0, np.array([1.0, -0.6, 0.8, 1.5, -1.2, 2.0]))
-    N = 100_000 if method == "midpoint" else 20_000
+    N = 100_000
     Q, P = V.VariationalIntegrator(L, 0.01, method).simulate(q0, p0, N, every=100)
     assert np.abs(P[:, 0] - p0[0]).max() <= 1e-12 * abs(p0[0])
     assert np.ptp(Q[:, 0]) > 1.0  # joint 1 does turn
@@ -164,6 +164,23 @@ def test_forced_noether_kepler_thrust(method):
         impulse = 0.005 * np.sum(Q[:-1, 0] * U[:, 0, 0] + Q[1:, 0] * U[:, 1, 0])
     assert abs(P[-1, 1] - P[0, 1] - impulse) <= 1e-12 * (abs(P[0, 1]) + abs(impulse))
     assert abs(impulse) > 1e-3
+
+
+@pytest.mark.parametrize("method", ["midpoint", "trapezoid"])
+def test_discrete_euler_lagrange_equations(method):
+    """Along a forced trajectory (q_k, p_k), the discrete Legendre transforms of each step (eq.
+    1.10) are p_k = F^-(q_k, q_k+1) and p_k+1 = F^+(q_k, q_k+1); so F^+ of a step equals F^- of the
+    next: the forced discrete Euler-Lagrange equations (1.9) hold."""
+    L = V.ChainLagrangian(dynamics.Dynamics(robots.get("ur5")))
+    vi = V.VariationalIntegrator(L, 0.01, method, V.JointTorques(6, damping=np.full(6, 0.3)))
+    U = np.random.default_rng(8).normal(size=(50, vi.samples, 6))
+    Q, P = vi.simulate(ARM_Q0, L.momentum(ARM_Q0, ARM_V0), 50, controls=U)
+    for k in range(50):
+        pm, pp = vi.legendre(Q[k], Q[k + 1], U[k])
+        scale = 1 + np.abs(P[k]).max()
+        assert np.abs(pm - P[k]).max() <= 1e-12 * scale and np.abs(pp - P[k + 1]).max() <= 1e-12 * scale, k
+    with pytest.raises(ValueError, match="implicit"):
+        V.VariationalIntegrator(L, 0.01, "lobatto3").legendre(Q[0], Q[1])
 
 
 def test_energy_is_bounded_where_rk4_drifts():

@@ -114,6 +114,19 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
         vi.step(VectorView(q, "q", n).map, VectorView(p, "p", n).map, u.is_none() ? nullptr : uu.data(), q1, p1);
         return py::make_tuple(dense(q1), dense(p1));
       }, arg("q"), arg("p"), arg("u") = py::none(), "One step: (q1, p1); u (samples, controls) for this step.")
+      .def("legendre", [](const VariationalIntegrator& vi, const py::handle& q0, const py::handle& q1, const py::handle& u) {
+        const int n = vi.dof();
+        Eigen::VectorXd uu;
+        if (!u.is_none()) {
+          const Array a = checked(u, "u", {vi.samples(), vi.controls()});
+          uu = Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
+        }
+        JointVector pm, pp;
+        vi.legendre(VectorView(q0, "q0", n).map, VectorView(q1, "q1", n).map, u.is_none() ? nullptr : uu.data(), pm, pp);
+        return py::make_tuple(dense(pm), dense(pp));
+      }, arg("q0"), arg("q1"), arg("u") = py::none(),
+         "Forced discrete Legendre transforms (eq. 1.10) of the step (q0, q1): (p^- = -D1 L_d - f^-, p^+ = D2 L_d + f^+);\n"
+         "midpoint and trapezoid.")
       .def("simulate", [](const VariationalIntegrator& vi, const py::handle& q0, const py::handle& p0, long N,
                           const py::handle& controls, long every) {
         const int n = vi.dof();

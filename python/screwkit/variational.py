@@ -15,6 +15,7 @@ Forces f_L(q, v, u): ``JointTorques(n, damping=None)`` (f = u - b v), ``PolarThr
     vi = variational.VariationalIntegrator(system, h, method="midpoint", force=None)
     q1, p1 = vi.step(q0, p0, u=None)                 # u: (vi.samples, force.controls)
     Q, P = vi.simulate(q0, p0, N, controls=None)     # (N+1, n) each; controls (N, samples, m); in C++
+    p_minus, p_plus = vi.legendre(q0, q1, u=None)    # forced discrete Legendre transforms (eq. 1.10)
 
 Methods: "midpoint" (L_d = h L((q0+q1)/2, (q1-q0)/h), f^- = f^+ = h/2 f_L at the midpoint),
 "trapezoid" (L_d = h/2 [L(q0, v) + L(q1, v)], f^- = h/2 f_L(q0, v, u_1), f^+ = h/2 f_L(q1, v, u_2)),

@@ -86,6 +86,12 @@ class VariationalIntegrator {
   /// Newton iterations used. Throws std::domain_error naming `index` when Newton does not converge.
   int step(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& p0, const double* u,
            JointVector& q1, JointVector& p1, long index = 0, const JointVector* v_guess = nullptr) const;
+  /// The forced discrete Legendre transforms (eq. 1.10) of a step (q0, q1) with controls u (s rows of
+  /// m): p⁻ = −D₁L_d(q0, q1) − f⁻ and p⁺ = D₂L_d(q0, q1) + f⁺. A trajectory solves the forced discrete
+  /// Euler–Lagrange equations (1.9) iff p⁺ of each step equals p⁻ of the next. Midpoint and
+  /// trapezoid (whose L_d are explicit); throws std::invalid_argument for the Lobatto schemes.
+  void legendre(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& q1, const double* u,
+                JointVector& p_minus, JointVector& p_plus) const;
   /// N steps from (q0, p0), writing q_k and p_k for k = 0, every, 2·every, … ≤ N (N / every + 1
   /// rows of n each) to Q and P; `controls` holds N·s·m values (step-major; null: zero controls).
   /// Returns the total Newton iterations.
