@@ -5,7 +5,8 @@ integrator the coarsest setting that reaches the target is found (steps N = 2^k,
 accuracy 10^-k), then timed (median of 5):
 
 * screwkit midpoint and Lobatto IIIA-IIIB (3 stages) variational integrators (`simulate`, C++ loop);
-* Drake's RK3 with error control (`Simulator.AdvanceTo`, the plant alone: no Python in the loop);
+* Drake's RK3 and RK5 with error control (`Simulator.AdvanceTo`, the plant alone: no Python in
+  the loop);
 * Pinocchio's ABA + semi-implicit Euler (a Python loop over `pin.aba`: per-step Python overhead
   included; bench_kinematics times `aba` alone from C++).
 
@@ -104,14 +105,15 @@ def main():
                 rows.append((label, f"h = T/{N}", N, err, t))
                 break
 
-    for k in range(4, 15):
-        run = drake_run(chain, "runge_kutta3", 10.0 ** -k)
-        q, steps = run()
-        err = np.abs(q - ref).max()
-        if err <= TARGET:
-            t, (q, steps) = median_time(run)
-            rows.append(("Drake RK3 (error control)", f"accuracy 1e-{k}", steps, err, t))
-            break
+    for scheme, label in (("runge_kutta3", "Drake RK3 (error control)"), ("runge_kutta5", "Drake RK5 (error control)")):
+        for k in range(4, 15):
+            run = drake_run(chain, scheme, 10.0 ** -k)
+            q, steps = run()
+            err = np.abs(q - ref).max()
+            if err <= TARGET:
+                t, (q, steps) = median_time(run)
+                rows.append((label, f"accuracy 1e-{k}", steps, err, t))
+                break
 
     if pin is not None:
         model, data = pin_model(chain)

@@ -136,7 +136,7 @@ CXX_ID="$("$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$BUILD_DIR/CMakeCache.tx
     echo
     "${PIN[@]}" "$B/bench_variational" --markdown || echo "- **bench_variational exited with status $?**"
     echo
-    echo "## Variational integrators vs Drake RK3 and Pinocchio ABA at equal accuracy (\`bench_variational.py\`)"
+    echo "## Variational integrators vs Drake RK3, RK5 and Pinocchio ABA at equal accuracy (\`bench_variational.py\`)"
     echo
     (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_variational.py") || echo "- **bench_variational.py exited with status $?**"
     echo

@@ -166,6 +166,30 @@ def test_forced_noether_kepler_thrust(method):
     assert abs(impulse) > 1e-3
 
 
+@pytest.mark.parametrize("method", METHODS)
+def test_forced_motion_converges_to_the_forced_dynamics(method):
+    """Constant joint torques and joint damping on a UR5 with gravity, 0.25 s: the forced VI's q(T)
+    converges, at the scheme's order, to screwkit's RK4 of the forced Euler-Lagrange equations
+    (the chain's own damping in the forward dynamics; an independent code path). The damping is
+    light on the light wrist links: b / I there sets a time scale the steps must resolve."""
+    b = np.array([0.5, 0.5, 0.2, 0.02, 0.02, 0.01])
+    chain = robots.get("ur5").with_joint_dynamics(damping=b)
+    d = dynamics.Dynamics(chain)
+    L = V.ChainLagrangian(d)
+    u = np.array([3.0, -5.0, 2.0, 0.5, -0.3, 0.2])
+    T = 0.25
+    hold = control.OpenLoopController([0.0, T], np.tile(u, (2, 1)))
+    ref = control.simulate(d, hold, ARM_Q0, ARM_V0, [0.0, T], dt=T / 4000)[0][-1]
+    Ns = np.array([5, 10, 20]) if method == "lobatto3" else np.array([25, 50, 100])
+    err = []
+    for N in Ns:
+        vi = V.VariationalIntegrator(L, T / N, method, V.JointTorques(6, damping=b))
+        U = np.tile(u, (N, vi.samples, 1))
+        err.append(np.linalg.norm(vi.simulate(ARM_Q0, L.momentum(ARM_Q0, ARM_V0), N, controls=U)[0][-1] - ref))
+    slope = np.polyfit(np.log(T / Ns), np.log(err), 1)[0]
+    assert abs(slope - ORDER[method]) < 0.25, (method, slope, err)
+
+
 @pytest.mark.parametrize("method", ["midpoint", "trapezoid"])
 def test_discrete_euler_lagrange_equations(method):
     """Along a forced trajectory (q_k, p_k), the discrete Legendre transforms of each step (eq.
@@ -311,7 +335,10 @@ def test_bad_input():
     forced = V.VariationalIntegrator(V.DoublePendulum(), 0.1, "trapezoid", V.JointTorques(2))
     with pytest.raises(ValueError, match="controls"):
         forced.simulate(np.zeros(2), np.zeros(2), 5, controls=np.zeros((5, 1, 2)))  # trapezoid needs 2 samples
-    # a step Newton cannot take: the Kepler orbit through the centre
-    kep = V.VariationalIntegrator(V.KeplerPolar(), 0.5, "midpoint")
-    with pytest.raises(ValueError, match="step|radius"):
-        kep.simulate(np.array([0.05, 0.0]), np.array([-1.0, 0.0]), 10)
+    # errors name the step: Newton with one iteration cannot converge
+    with pytest.raises(ValueError, match="Newton did not converge in step 0"):
+        V.VariationalIntegrator(V.DoublePendulum(), 0.1, max_iterations=1).simulate(np.zeros(2), np.array([0.1, 0.0]), 3)
+    # the Kepler orbit falling through the centre: the radius turns negative in some step k > 0
+    kep = V.VariationalIntegrator(V.KeplerPolar(), 0.05, "midpoint")
+    with pytest.raises(ValueError, match=r"step [1-9]"):
+        kep.simulate(np.array([1.0, 0.0]), np.array([-3.0, 0.0]), 200)

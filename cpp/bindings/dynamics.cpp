@@ -1,3 +1,5 @@
+#include <vector>
+
 #include "convert.hpp"
 #include "screwkit/dynamics/dynamics.hpp"
 
@@ -94,14 +96,14 @@ uniform gravity field `gravity` (base frame, m/s^2). Immutable and thread-safe.)
         return d.potential_energy(VectorView(q, "q", d.dof()).map);
       }, arg("q"), "V = -sum_l m_l g . c_l (zero with every centre of mass at the base origin).")
       .def("mass_matrix_derivatives", [](const Dynamics& d, const py::handle& q) {
-        JointMatrix dA[kMaxDof];
-        d.mass_matrix_derivatives(VectorView(q, "q", d.dof()).map, dA);
-        return stack_n(dA, d.dof());
+        std::vector<JointMatrix> dA(d.dof());  // heap: kMaxDof matrices would take 110 KB of stack
+        d.mass_matrix_derivatives(VectorView(q, "q", d.dof()).map, dA.data());
+        return stack_n(dA.data(), d.dof());
       }, arg("q"), "(n,n,n): [k] = dA/dq_k, in closed form from the joint screws' Lie brackets.")
       .def("coriolis_coefficients", [](const Dynamics& d, const py::handle& q) {
-        JointMatrix B[kMaxDof];
-        d.coriolis_coefficients(VectorView(q, "q", d.dof()).map, B);
-        return stack_n(B, d.dof());
+        std::vector<JointMatrix> B(d.dof());
+        d.coriolis_coefficients(VectorView(q, "q", d.dof()).map, B.data());
+        return stack_n(B.data(), d.dof());
       }, arg("q"), "(n,n,n) B[i,j,k] = 1/2 (dA_ij/dq_k + dA_ik/dq_j - dA_jk/dq_i) (eq. 29): B[i] qd qd = (C qd)_i.")
       .def("__repr__", [](const Dynamics& d) {
         return "Dynamics(" + (d.chain().name().empty() ? std::string("chain") : "'" + d.chain().name() + "'") + ", " +

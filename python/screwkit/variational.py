@@ -10,7 +10,7 @@ C++ for your own):
     variational.KeplerPolar(mass=1, gm=1)                    # q = (r, phi)
 
 Forces f_L(q, v, u): ``JointTorques(n, damping=None)`` (f = u - b v), ``PolarThrust()``
-(f = (0, r u)).
+(f = (0, r u)). A chain's joint damping is not part of L: pass ``JointTorques(n, chain.damping)``.
 
     vi = variational.VariationalIntegrator(system, h, method="midpoint", force=None)
     q1, p1 = vi.step(q0, p0, u=None)                 # u: (vi.samples, force.controls)

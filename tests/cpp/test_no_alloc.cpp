@@ -63,7 +63,12 @@ int main() {
   const control::JointTrajectory traj(std::vector<double>{0.0, 1.0}, 6, std::vector<double>(12, 0.1),
                                       std::vector<double>(12, 0.0), std::vector<double>(12, 0.0));
   const control::ComputedTorqueController ctc(pdyn, traj, 100.0, 20.0);
-  JointMatrix dA[6], B[6];
+  JointMatrix dA[6];
+  const variational::ChainLagrangian lag(pdyn);
+  const variational::VariationalIntegrator vi_mid(lag, 1e-3, variational::Scheme::Midpoint),
+      vi_trap(lag, 1e-3, variational::Scheme::Trapezoid);
+  const JointVector p_vi = lag.momentum(q_start, qd);
+  JointVector q_vi, pv_vi;
 
   const long before = g_allocs.load();
   for (int k = 0; k < 100; ++k) {
@@ -88,8 +93,11 @@ int main() {
     sink += dyn.mass_matrix(q)(2, 3) + dyn.bias(q, qd)[1] + dyn.gravity_forces(q)[2] + dyn.inverse_dynamics(q, qd, qdd)[4];
     sink += dyn.forward_dynamics(q, qd, qdd)[0] + dyn.kinetic_energy(q, qd) + dyn.potential_energy(q);
     dyn.mass_matrix_derivatives(q, dA);
-    dyn.coriolis_coefficients(q, B);
-    sink += dA[2](1, 4) + B[3](0, 5);
+    sink += dA[2](1, 4);
+    vi_mid.step(q_start, p_vi, nullptr, q_vi, pv_vi);
+    sink += q_vi[2];
+    vi_trap.step(q_start, p_vi, nullptr, q_vi, pv_vi);
+    sink += pv_vi[1];
     sink += pfc.torque(0.1 * k, q_start, qd)[3] + pfc.errors(0.1 * k, q_start, qd).pose[0] + ctc.torque(0.01 * k, q, qd)[5];
   }
   const long allocs = g_allocs.load() - before;

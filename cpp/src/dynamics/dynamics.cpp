@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "screwkit/lie/se3.hpp"
 #include "screwkit/lie/so3.hpp"
@@ -194,8 +195,8 @@ void Dynamics::mass_matrix_derivatives(const Eigen::Ref<const Eigen::VectorXd>& 
 
 void Dynamics::coriolis_coefficients(const Eigen::Ref<const Eigen::VectorXd>& q, JointMatrix* B) const {
   const int n = dof();
-  JointMatrix dA[kMaxDof];
-  mass_matrix_derivatives(q, dA);
+  std::vector<JointMatrix> dA(n);  // n matrices on the heap (kMaxDof of them would take 110 KB of stack)
+  mass_matrix_derivatives(q, dA.data());
   for (int i = 0; i < n; ++i) {
     B[i].resize(n, n);
     for (int j = 0; j < n; ++j)

@@ -13,9 +13,11 @@ namespace screwkit::variational {
 namespace {
 
 constexpr int kMaxStageUnknowns = 3 * kMaxDof;
+// The Lobatto stage system (n·s unknowns, up to 72) lives on the heap, one allocation per step: on
+// the stack it would take ~80 KB of the frame (threads with small stacks).
 constexpr double kRounding = 16.0 * 2.220446049250313e-16;  // a Newton update this small (relative) is rounding
-using StageVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStageUnknowns, 1>;
-using StageMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStageUnknowns, kMaxStageUnknowns>;
+using StageVector = Eigen::VectorXd;
+using StageMatrix = Eigen::MatrixXd;
 
 }  // namespace
 
@@ -140,6 +142,7 @@ int VariationalIntegrator::step_dl(const Eigen::Ref<const Eigen::VectorXd>& q0, 
       scale = std::max({scale, J0.Lv.cwiseAbs().maxCoeff(), J1.Lv.cwiseAbs().maxCoeff(), 0.5 * h * J0.Lq.cwiseAbs().maxCoeff()});
     }
     const double rn = r.cwiseAbs().maxCoeff();
+    if (!std::isfinite(rn) || !std::isfinite(scale)) break;
     if ((rn <= opt_.tol * scale && it > 0) || at_rounding) {
       q1 = x;
       if (mid) {
@@ -148,6 +151,7 @@ int VariationalIntegrator::step_dl(const Eigen::Ref<const Eigen::VectorXd>& q0, 
         force(x, v, u1, f1, nullptr, nullptr);
         p1 = p0 + 0.5 * h * (J0.Lq + f0 + J1.Lq + f1);
       }
+      if (!q1.allFinite() || !p1.allFinite()) break;
       return it;
     }
     if (!jacobian && rn > 0.25 * r_prev) {  // slow: refresh the Jacobian at this iterate
@@ -203,9 +207,11 @@ int VariationalIntegrator::step_prk(const Eigen::Ref<const Eigen::VectorXd>& q0,
       R.segment(i * n, n) = Ri;
     }
     const double rn = R.cwiseAbs().maxCoeff();
+    if (!std::isfinite(rn) || !std::isfinite(scale)) break;
     if ((rn <= opt_.tol * scale && it > 0) || at_rounding) {
       q1 = q0, p1 = p0;
       for (int j = 0; j < s; ++j) q1 += h * b_[j] * V[j], p1 += h * b_[j] * G[j];
+      if (!q1.allFinite() || !p1.allFinite()) break;
       return it;
     }
     if (!jacobian && rn > 0.25 * r_prev) {
@@ -269,13 +275,22 @@ long VariationalIntegrator::simulate(const Eigen::Ref<const Eigen::VectorXd>& q0
   const int n = dof();
   if (N < 0) throw std::invalid_argument("simulate: N must be >= 0");
   if (every < 1) throw std::invalid_argument("simulate: every must be >= 1");
+  if (q0.size() != n || p0.size() != n)
+    throw std::invalid_argument("simulate: q0 and p0 must have " + std::to_string(n) + " entries");
+  if (!q0.allFinite() || !p0.allFinite()) throw std::invalid_argument("simulate: q0 and p0 must be finite");
   JointVector q = q0, p = p0, q1, p1;
   for (int i = 0; i < n; ++i) Q[i] = q[i], P[i] = p[i];
   JointVector v = L_.velocity(q0, p0);
   const long per_step = static_cast<long>(samples()) * controls();
   long iterations = 0;
   for (long k = 0; k < N; ++k) {
-    iterations += step(q, p, u ? u + k * per_step : nullptr, q1, p1, k, &v);
+    try {
+      iterations += step(q, p, u ? u + k * per_step : nullptr, q1, p1, k, &v);
+    } catch (const std::domain_error& e) {  // an evaluation error (e.g. a radius ≤ 0) gets the step index
+      const std::string what = e.what();
+      if (what.find("step ") != std::string::npos) throw;
+      throw std::domain_error(what + " (in step " + std::to_string(k) + ")");
+    }
     v = (q1 - q) / h_;  // the step's mean velocity starts the next Newton
     q = q1, p = p1;
     if ((k + 1) % every == 0)

@@ -24,11 +24,11 @@ JointVector Lagrangian::velocity(const Eigen::Ref<const Eigen::VectorXd>& q, con
   for (int it = 0; it < 50; ++it) {
     eval(q, v, j, true);
     const JointVector r = j.Lv - p;
-    if (r.cwiseAbs().maxCoeff() <= 1e-15 * (1.0 + p.cwiseAbs().maxCoeff()) && it > 0) return v;
+    if (r.cwiseAbs().maxCoeff() <= 1e-14 * (1.0 + p.cwiseAbs().maxCoeff()) && it > 0) return v;
     const Eigen::PartialPivLU<JointMatrix> lu(j.Lvv);
     const JointVector dv = lu.solve(r);
     v -= dv;
-    if (dv.cwiseAbs().maxCoeff() <= 1e-15 * (1.0 + v.cwiseAbs().maxCoeff())) return v;
+    if (dv.cwiseAbs().maxCoeff() <= 1e-14 * (1.0 + v.cwiseAbs().maxCoeff())) return v;
   }
   throw std::domain_error("Lagrangian::velocity: no v with dL/dv = p (L_vv singular?)");
 }

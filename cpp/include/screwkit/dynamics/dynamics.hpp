@@ -88,7 +88,7 @@ class Dynamics {
   /// [s_i, s_k]ᵀ C_k s_j + s_iᵀ C_k [s_j, s_k] if k > j (from ∂s_j/∂θ_k = [s_k, s_j], k < j).
   void mass_matrix_derivatives(const Eigen::Ref<const Eigen::VectorXd>& q, JointMatrix* dA) const;
   /// Christoffel symbols of eq. (29): B[i](j, k) = ½ (∂A_ij/∂θ_k + ∂A_ik/∂θ_j − ∂A_jk/∂θ_i), so that
-  /// Σ_jk B_ijk θ̇_j θ̇_k = C(θ, θ̇) θ̇.
+  /// Σ_jk B_ijk θ̇_j θ̇_k = C(θ, θ̇) θ̇. (Not a hot path: allocates its n ∂A/∂θ_k on the heap.)
   void coriolis_coefficients(const Eigen::Ref<const Eigen::VectorXd>& q, JointMatrix* B) const;
 
  private:

@@ -12,7 +12,7 @@
 
 namespace screwkit::variational {
 
-/// m×… control-derivative matrix (n rows, m ≤ 16 controls) held on the stack.
+/// n×m control-derivative matrix (m ≤ kMaxDof controls) held on the stack.
 using ControlMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
 
 /// A Lagrangian control force f_L(q, v, u) ∈ T*Q: generalised forces (n) from m controls u, with
@@ -67,7 +67,9 @@ struct NewtonOptions {
 };
 
 /// A forced variational integrator for one Lagrangian (and optional force), step h. Keeps
-/// references to `lagrangian` and `force`, which must outlive it. Steps allocate nothing.
+/// references to `lagrangian` and `force`, which must outlive it. Midpoint and trapezoid steps
+/// allocate nothing; a Lobatto step allocates its n·s stage system once. A chain's joint damping
+/// is a force: pass JointTorques(n, chain.damping()).
 class VariationalIntegrator {
  public:
   VariationalIntegrator(const Lagrangian& lagrangian, double h, Scheme scheme, const Force* force = nullptr,
