@@ -188,6 +188,10 @@ def test_forced_motion_converges_to_the_forced_dynamics(method):
         err.append(np.linalg.norm(vi.simulate(ARM_Q0, L.momentum(ARM_Q0, ARM_V0), N, controls=U)[0][-1] - ref))
     slope = np.polyfit(np.log(T / Ns), np.log(err), 1)[0]
     assert abs(slope - ORDER[method]) < 0.25, (method, slope, err)
+    # the same run reports its Newton iterations: at least one per step, and the budget was not hit
+    vi = V.VariationalIntegrator(L, 0.01, method, V.JointTorques(6, damping=b))
+    _, _, its = vi.simulate(ARM_Q0, L.momentum(ARM_Q0, ARM_V0), 100, controls=np.tile(u, (100, vi.samples, 1)), iterations=True)
+    assert 100 <= its < 100 * 30
 
 
 @pytest.mark.parametrize("method", ["midpoint", "trapezoid"])

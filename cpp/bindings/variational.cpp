@@ -128,7 +128,7 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
          "Forced discrete Legendre transforms (eq. 1.10) of the step (q0, q1): (p^- = -D1 L_d - f^-, p^+ = D2 L_d + f^+);\n"
          "midpoint and trapezoid.")
       .def("simulate", [](const VariationalIntegrator& vi, const py::handle& q0, const py::handle& p0, long N,
-                          const py::handle& controls, long every) {
+                          const py::handle& controls, long every, bool iterations) {
         const int n = vi.dof();
         if (N < 0) throw py::value_error("N must be >= 0");
         if (every < 1) throw py::value_error("every must be >= 1");
@@ -138,14 +138,16 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
         py::array_t<double> Q = new_array<double>({N / every + 1, n}), P = new_array<double>({N / every + 1, n});
         double *pq = Q.mutable_data(), *pp = P.mutable_data();
         const double* pu = controls.is_none() ? nullptr : U.data();
+        long its = 0;
         {
           py::gil_scoped_release release;
-          vi.simulate(q, p, N, pu, pq, pp, every);
+          its = vi.simulate(q, p, N, pu, pq, pp, every);
         }
-        return py::make_tuple(Q, P);
-      }, arg("q0"), arg("p0"), arg("N"), arg("controls") = py::none(), arg("every") = 1,
-         "N steps from (q0, p0): (q, p) at steps 0, every, 2 every, ... ((N // every + 1, n) each); controls\n"
-         "(N, samples, controls) or None; GIL released.");
+        if (iterations) return py::tuple(py::make_tuple(Q, P, its));
+        return py::tuple(py::make_tuple(Q, P));
+      }, arg("q0"), arg("p0"), arg("N"), arg("controls") = py::none(), arg("every") = 1, arg("iterations") = false,
+         "N steps from (q0, p0): (q, p) at steps 0, every, 2 every, ... <= N ((N // every + 1, n) each); controls\n"
+         "(N, samples, controls) or None; iterations=True adds the total Newton iterations; GIL released.");
 }
 
 }  // namespace screwkit::bind
