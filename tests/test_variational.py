@@ -211,6 +211,30 @@ def test_discrete_euler_lagrange_equations(method):
         V.VariationalIntegrator(L, 0.01, "lobatto3").legendre(Q[0], Q[1])
 
 
+@pytest.mark.parametrize("method", ["midpoint", "trapezoid"])
+@pytest.mark.parametrize("forced", [False, True])
+def test_legendre_jacobians_match_finite_differences(method, forced):
+    """The derivatives of the discrete Legendre transforms in q0, q1 and the controls (DMOC's
+    constraint Jacobian blocks) against central differences; UR5 with gravity; torques, damping."""
+    L = V.ChainLagrangian(dynamics.Dynamics(robots.get("ur5")))
+    force = V.JointTorques(6, damping=np.linspace(0.1, 0.6, 6)) if forced else None
+    vi = V.VariationalIntegrator(L, 0.02, method, force)
+    rng = np.random.default_rng(9)
+    q0 = ARM_Q0
+    q1 = q0 + 0.02 * ARM_V0 + 1e-3 * rng.normal(size=6)
+    u = rng.normal(size=(vi.samples, 6)) if forced else None
+    a0, a1, b0, b1, au, bu = vi.legendre_jacobians(q0, q1, u)
+    both = lambda x0, x1, uu=u: np.concatenate(vi.legendre(x0, x1, uu))  # noqa: E731
+    for got, fd in ((np.vstack([a0, b0]), fd_jacobian(lambda x: both(x, q1), q0)),
+                    (np.vstack([a1, b1]), fd_jacobian(lambda x: both(q0, x), q1))):
+        assert np.abs(got - fd).max() <= 1e-6 * (1 + np.abs(fd).max())
+    if forced:
+        fd_u = fd_jacobian(lambda x: both(q0, q1, x.reshape(u.shape)), u.ravel())
+        assert np.abs(np.vstack([au, bu]) - fd_u).max() <= 1e-8
+    else:
+        assert au.shape[1] == 0
+
+
 def test_energy_is_bounded_where_rk4_drifts():
     """A 6-DOF arm without gravity, 10^6 steps of h = 0.05: the midpoint VI's energy error stays in
     a band with no trend; RK4 (screwkit's closed loop with zero torques) at the same step drifts."""

@@ -127,6 +127,22 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
       }, arg("q0"), arg("q1"), arg("u") = py::none(),
          "Forced discrete Legendre transforms (eq. 1.10) of the step (q0, q1): (p^- = -D1 L_d - f^-, p^+ = D2 L_d + f^+);\n"
          "midpoint and trapezoid.")
+      .def("legendre_jacobians", [](const VariationalIntegrator& vi, const py::handle& q0, const py::handle& q1,
+                                    const py::handle& u) {
+        const int n = vi.dof();
+        Eigen::VectorXd uu;
+        if (!u.is_none()) {
+          const Array a = checked(u, "u", {vi.samples(), vi.controls()});
+          uu = Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
+        }
+        JointMatrix a0, a1, b0, b1;
+        Eigen::MatrixXd au, bu;
+        vi.legendre_jacobians(VectorView(q0, "q0", n).map, VectorView(q1, "q1", n).map, u.is_none() ? nullptr : uu.data(),
+                              a0, a1, b0, b1, &au, &bu);
+        return py::make_tuple(dense(a0), dense(a1), dense(b0), dense(b1), au, bu);
+      }, arg("q0"), arg("q1"), arg("u") = py::none(),
+         "Derivatives of legendre's (p^-, p^+): (dp-/dq0, dp-/dq1, dp+/dq0, dp+/dq1, dp-/du, dp+/du), u flattened\n"
+         "sample-major (n, samples * controls).")
       .def("simulate", [](const VariationalIntegrator& vi, const py::handle& q0, const py::handle& p0, long N,
                           const py::handle& controls, long every, bool iterations) {
         const int n = vi.dof();

@@ -270,6 +270,61 @@ void VariationalIntegrator::legendre(const Eigen::Ref<const Eigen::VectorXd>& q0
   p_plus = 0.5 * (J0.Lv + J1.Lv) + 0.5 * h * (J1.Lq + f1);
 }
 
+void VariationalIntegrator::legendre_jacobians(const Eigen::Ref<const Eigen::VectorXd>& q0,
+                                               const Eigen::Ref<const Eigen::VectorXd>& q1, const double* u,
+                                               JointMatrix& dpm_dq0, JointMatrix& dpm_dq1, JointMatrix& dpp_dq0,
+                                               JointMatrix& dpp_dq1, Eigen::MatrixXd* dpm_du, Eigen::MatrixXd* dpp_du) const {
+  const int n = dof(), m = controls();
+  if (s_) throw std::invalid_argument("legendre_jacobians: the Lobatto schemes' discrete Lagrangians are implicit (midpoint, trapezoid)");
+  if (q0.size() != n || q1.size() != n) throw std::invalid_argument("legendre_jacobians: q0 and q1 must have " + std::to_string(n) + " entries");
+  const double h = h_, ih = 1.0 / h;
+  const JointVector a = q0, b = q1, v = (b - a) * ih;
+  LagrangianJet J0, J1;
+  JointVector f0, f1;
+  JointMatrix fq0, fv0, fq1, fv1;
+  ControlMatrix fu0, fu1;
+  auto forces = [&](const JointVector& q, const double* uu, JointVector& f, JointMatrix& fq, JointMatrix& fv, ControlMatrix& fu) {
+    if (force_) {
+      force_->eval(q, v, uu, f, &fq, &fv, &fu);
+    } else {
+      f.setZero(n), fq.setZero(n, n), fv.setZero(n, n), fu.resize(n, 0);
+    }
+  };
+  if (scheme_ == Scheme::Midpoint) {
+    // p∓ = L_v ∓ (h/2)(L_q + f) at (q̄, v): ∂q̄/∂q0 = ∂q̄/∂q1 = ½, ∂v/∂q0 = −1/h, ∂v/∂q1 = 1/h
+    const JointVector qm = 0.5 * (a + b);
+    L_.eval(qm, v, J0, true);
+    forces(qm, u, f0, fq0, fv0, fu0);
+    const JointMatrix Lvq = J0.Lqv.transpose();
+    const JointMatrix dLv0 = 0.5 * Lvq - ih * J0.Lvv, dLv1 = 0.5 * Lvq + ih * J0.Lvv;
+    const JointMatrix dG0 = 0.5 * (J0.Lqq + fq0) - ih * (J0.Lqv + fv0), dG1 = 0.5 * (J0.Lqq + fq0) + ih * (J0.Lqv + fv0);
+    dpm_dq0 = dLv0 - 0.5 * h * dG0, dpm_dq1 = dLv1 - 0.5 * h * dG1;
+    dpp_dq0 = dLv0 + 0.5 * h * dG0, dpp_dq1 = dLv1 + 0.5 * h * dG1;
+    if (dpm_du) *dpm_du = -0.5 * h * Eigen::MatrixXd(fu0);
+    if (dpp_du) *dpp_du = 0.5 * h * Eigen::MatrixXd(fu0);
+    return;
+  }
+  // trapezoid: p⁻ = ½ (L_v(q0) + L_v(q1)) − (h/2)(L_q + f)(q0), p⁺ = ½ (…) + (h/2)(L_q + f)(q1), all at v
+  L_.eval(a, v, J0, true);
+  L_.eval(b, v, J1, true);
+  forces(a, u, f0, fq0, fv0, fu0);
+  forces(b, u ? u + m : nullptr, f1, fq1, fv1, fu1);
+  const JointMatrix dLv_dq0 = 0.5 * (J0.Lqv.transpose() - ih * J0.Lvv - ih * J1.Lvv);
+  const JointMatrix dLv_dq1 = 0.5 * (ih * J0.Lvv + J1.Lqv.transpose() + ih * J1.Lvv);
+  const JointMatrix dG0_dq0 = J0.Lqq + fq0 - ih * (J0.Lqv + fv0), dG0_dq1 = ih * (J0.Lqv + fv0);
+  const JointMatrix dG1_dq0 = -ih * (J1.Lqv + fv1), dG1_dq1 = J1.Lqq + fq1 + ih * (J1.Lqv + fv1);
+  dpm_dq0 = dLv_dq0 - 0.5 * h * dG0_dq0, dpm_dq1 = dLv_dq1 - 0.5 * h * dG0_dq1;
+  dpp_dq0 = dLv_dq0 + 0.5 * h * dG1_dq0, dpp_dq1 = dLv_dq1 + 0.5 * h * dG1_dq1;
+  if (dpm_du) {
+    dpm_du->setZero(n, 2 * m);
+    if (m) dpm_du->leftCols(m) = -0.5 * h * Eigen::MatrixXd(fu0);
+  }
+  if (dpp_du) {
+    dpp_du->setZero(n, 2 * m);
+    if (m) dpp_du->rightCols(m) = 0.5 * h * Eigen::MatrixXd(fu1);
+  }
+}
+
 long VariationalIntegrator::simulate(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& p0,
                                      long N, const double* u, double* Q, double* P, long every) const {
   const int n = dof();

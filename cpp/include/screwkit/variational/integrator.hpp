@@ -94,6 +94,11 @@ class VariationalIntegrator {
   /// trapezoid (whose L_d are explicit); throws std::invalid_argument for the Lobatto schemes.
   void legendre(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& q1, const double* u,
                 JointVector& p_minus, JointVector& p_plus) const;
+  /// Derivatives of legendre()'s p⁻ and p⁺ with respect to q0, q1 (n×n each) and to the step's
+  /// controls (n × s·m, sample-major; both may be null): the blocks of DMOC's constraint Jacobians.
+  void legendre_jacobians(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& q1,
+                          const double* u, JointMatrix& dpm_dq0, JointMatrix& dpm_dq1, JointMatrix& dpp_dq0,
+                          JointMatrix& dpp_dq1, Eigen::MatrixXd* dpm_du, Eigen::MatrixXd* dpp_du) const;
   /// N steps from (q0, p0), writing q_k and p_k for k = 0, every, 2·every, … ≤ N (N / every + 1
   /// rows of n each) to Q and P; `controls` holds N·s·m values (step-major; null: zero controls).
   /// Returns the total Newton iterations.
