@@ -20,6 +20,12 @@ Scheme as_scheme(const std::string& s) {
 Eigen::VectorXd dense(const JointVector& v) { return v; }
 Eigen::MatrixXd dense(const JointMatrix& m) { return m; }
 
+/// One step's controls (samples, controls), checked; an empty array for None.
+Array step_controls(const VariationalIntegrator& vi, const py::handle& u) {
+  if (u.is_none()) return Array();
+  return checked(u, "u", {vi.samples(), vi.controls()});
+}
+
 LagrangianJet jet(const Lagrangian& L, const py::handle& q, const py::handle& v, bool second) {
   LagrangianJet j;
   L.eval(VectorView(q, "q", L.dof()).map, VectorView(v, "v", L.dof()).map, j, second);
@@ -105,22 +111,14 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
       })
       .def("step", [](const VariationalIntegrator& vi, const py::handle& q, const py::handle& p, const py::handle& u) {
         const int n = vi.dof();
-        Eigen::VectorXd uu;
-        if (!u.is_none()) {
-          const Array a = checked(u, "u", {vi.samples(), vi.controls()});
-          uu = Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
-        }
+        const Array uu = step_controls(vi, u);
         JointVector q1, p1;
         vi.step(VectorView(q, "q", n).map, VectorView(p, "p", n).map, u.is_none() ? nullptr : uu.data(), q1, p1);
         return py::make_tuple(dense(q1), dense(p1));
       }, arg("q"), arg("p"), arg("u") = py::none(), "One step: (q1, p1); u (samples, controls) for this step.")
       .def("legendre", [](const VariationalIntegrator& vi, const py::handle& q0, const py::handle& q1, const py::handle& u) {
         const int n = vi.dof();
-        Eigen::VectorXd uu;
-        if (!u.is_none()) {
-          const Array a = checked(u, "u", {vi.samples(), vi.controls()});
-          uu = Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
-        }
+        const Array uu = step_controls(vi, u);
         JointVector pm, pp;
         vi.legendre(VectorView(q0, "q0", n).map, VectorView(q1, "q1", n).map, u.is_none() ? nullptr : uu.data(), pm, pp);
         return py::make_tuple(dense(pm), dense(pp));
@@ -130,11 +128,7 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
       .def("legendre_jacobians", [](const VariationalIntegrator& vi, const py::handle& q0, const py::handle& q1,
                                     const py::handle& u) {
         const int n = vi.dof();
-        Eigen::VectorXd uu;
-        if (!u.is_none()) {
-          const Array a = checked(u, "u", {vi.samples(), vi.controls()});
-          uu = Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
-        }
+        const Array uu = step_controls(vi, u);
         JointMatrix a0, a1, b0, b1;
         Eigen::MatrixXd au, bu;
         vi.legendre_jacobians(VectorView(q0, "q0", n).map, VectorView(q1, "q1", n).map, u.is_none() ? nullptr : uu.data(),
