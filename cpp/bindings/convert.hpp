@@ -96,5 +96,6 @@ void bind_motion(py::module_& m);
 void bind_dynamics(py::module_& m);
 void bind_control(py::module_& m);
 void bind_variational(py::module_& m);
+void bind_dmoc(py::module_& m);
 
 }  // namespace screwkit::bind

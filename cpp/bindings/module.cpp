@@ -17,4 +17,6 @@ PYBIND11_MODULE(_core, m) {
   screwkit::bind::bind_control(control);
   auto variational = m.def_submodule("variational", "forced discrete variational integrators");
   screwkit::bind::bind_variational(variational);
+  auto dmoc = m.def_submodule("dmoc", "discrete mechanics and optimal control: Problem 2.5 transcribed");
+  screwkit::bind::bind_dmoc(dmoc);
 }

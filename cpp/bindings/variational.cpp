@@ -109,6 +109,10 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
       .def_property_readonly("nodes", [](const VariationalIntegrator& vi) {
         return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(vi.nodes().data(), vi.samples()));
       })
+      .def_property_readonly("weights", [](const VariationalIntegrator& vi) {
+        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(vi.weights().data(), vi.samples()));
+      }, "Quadrature weights b_l of the nodes (sum 1), of the scheme's order.")
+      .def_property_readonly("controls", &VariationalIntegrator::controls, "Controls per sample (the force's m; 0 without).")
       .def("step", [](const VariationalIntegrator& vi, const py::handle& q, const py::handle& p, const py::handle& u) {
         const int n = vi.dof();
         const Array uu = step_controls(vi, u);
@@ -130,10 +134,10 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
         const int n = vi.dof();
         const Array uu = step_controls(vi, u);
         JointMatrix a0, a1, b0, b1;
-        Eigen::MatrixXd au, bu;
+        StepControlMatrix au, bu;
         vi.legendre_jacobians(VectorView(q0, "q0", n).map, VectorView(q1, "q1", n).map, u.is_none() ? nullptr : uu.data(),
                               a0, a1, b0, b1, &au, &bu);
-        return py::make_tuple(dense(a0), dense(a1), dense(b0), dense(b1), au, bu);
+        return py::make_tuple(dense(a0), dense(a1), dense(b0), dense(b1), Eigen::MatrixXd(au), Eigen::MatrixXd(bu));
       }, arg("q0"), arg("q1"), arg("u") = py::none(),
          "Derivatives of legendre's (p^-, p^+): (dp-/dq0, dp-/dq1, dp+/dq0, dp+/dq1, dp-/du, dp+/du), u flattened\n"
          "sample-major (n, samples * controls).")

@@ -69,6 +69,13 @@ int main() {
       vi_trap(lag, 1e-3, variational::Scheme::Trapezoid);
   const JointVector p_vi = lag.momentum(q_start, qd);
   JointVector q_vi, pv_vi;
+  const variational::JointTorques torques(6);
+  const variational::VariationalIntegrator vi_forced(lag, 1e-2, variational::Scheme::Trapezoid, &torques);
+  const dmoc::Transcription dmoc_tr(vi_forced, 10, Eigen::VectorXd::Zero(6), Eigen::VectorXd::Zero(6));
+  const dmoc::Block dmoc_block = dmoc_tr.block(0, 4);
+  std::vector<double> dmoc_x(dmoc_tr.cols(dmoc_block), 0.1), dmoc_c(dmoc_tr.rows(dmoc_block)),
+      dmoc_jac(static_cast<std::size_t>(dmoc_tr.rows(dmoc_block)) * dmoc_tr.cols(dmoc_block));
+  const double* dmoc_u = dmoc_x.data() + (dmoc_block.q_end - dmoc_block.q_begin) * 6;
 
   const long before = g_allocs.load();
   for (int k = 0; k < 100; ++k) {
@@ -98,6 +105,8 @@ int main() {
     sink += q_vi[2];
     vi_trap.step(q_start, p_vi, nullptr, q_vi, pv_vi);
     sink += pv_vi[1];
+    dmoc_tr.evaluate(dmoc_block, dmoc_x.data(), dmoc_u, dmoc_c.data(), dmoc_jac.data());
+    sink += dmoc_c[3] + dmoc_jac[40];
     sink += pfc.torque(0.1 * k, q_start, qd)[3] + pfc.errors(0.1 * k, q_start, qd).pose[0] + ctc.torque(0.01 * k, q, qd)[5];
   }
   const long allocs = g_allocs.load() - before;

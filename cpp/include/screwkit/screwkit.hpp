@@ -2,6 +2,7 @@
 #pragma once
 
 #include "screwkit/control.hpp"
+#include "screwkit/dmoc.hpp"
 #include "screwkit/dynamics.hpp"
 #include "screwkit/ik.hpp"
 #include "screwkit/kinematics.hpp"

@@ -57,21 +57,19 @@ VariationalIntegrator::VariationalIntegrator(const Lagrangian& lagrangian, doubl
   if (!(options.tol > 0.0 && options.tol < 1.0) || options.max_iterations < 1)
     throw std::invalid_argument("VariationalIntegrator: Newton tol in (0, 1) and max_iterations >= 1");
   switch (scheme) {
-    case Scheme::Midpoint: nodes_ = {0.5}; break;
-    case Scheme::Trapezoid: nodes_ = {0.0, 1.0}; break;
+    case Scheme::Midpoint: nodes_ = {0.5}, weights_ = {1.0}; break;
+    case Scheme::Trapezoid: nodes_ = {0.0, 1.0}, weights_ = {0.5, 0.5}; break;
     case Scheme::Lobatto2:
-      s_ = 2, nodes_ = {0.0, 1.0};
+      s_ = 2, nodes_ = {0.0, 1.0}, weights_ = {0.5, 0.5};
       a_[1][0] = a_[1][1] = 0.5;                 // IIIA
       abar_[0][0] = abar_[1][0] = 0.5;           // IIIB
-      b_[0] = b_[1] = 0.5;
       break;
     case Scheme::Lobatto3: {
-      s_ = 3, nodes_ = {0.0, 0.5, 1.0};
+      s_ = 3, nodes_ = {0.0, 0.5, 1.0}, weights_ = {1.0 / 6, 2.0 / 3, 1.0 / 6};
       const double A[3][3] = {{0, 0, 0}, {5.0 / 24, 1.0 / 3, -1.0 / 24}, {1.0 / 6, 2.0 / 3, 1.0 / 6}};
       const double B[3][3] = {{1.0 / 6, -1.0 / 6, 0}, {1.0 / 6, 1.0 / 3, 0}, {1.0 / 6, 5.0 / 6, 0}};
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) a_[i][j] = A[i][j], abar_[i][j] = B[i][j];
-      b_[0] = b_[2] = 1.0 / 6, b_[1] = 2.0 / 3;
       break;
     }
   }
@@ -210,7 +208,7 @@ int VariationalIntegrator::step_prk(const Eigen::Ref<const Eigen::VectorXd>& q0,
     if (!std::isfinite(rn) || !std::isfinite(scale)) break;
     if ((rn <= opt_.tol * scale && it > 0) || at_rounding) {
       q1 = q0, p1 = p0;
-      for (int j = 0; j < s; ++j) q1 += h * b_[j] * V[j], p1 += h * b_[j] * G[j];
+      for (int j = 0; j < s; ++j) q1 += h * weights_[j] * V[j], p1 += h * weights_[j] * G[j];
       if (!q1.allFinite() || !p1.allFinite()) break;
       return it;
     }
@@ -273,7 +271,8 @@ void VariationalIntegrator::legendre(const Eigen::Ref<const Eigen::VectorXd>& q0
 void VariationalIntegrator::legendre_jacobians(const Eigen::Ref<const Eigen::VectorXd>& q0,
                                                const Eigen::Ref<const Eigen::VectorXd>& q1, const double* u,
                                                JointMatrix& dpm_dq0, JointMatrix& dpm_dq1, JointMatrix& dpp_dq0,
-                                               JointMatrix& dpp_dq1, Eigen::MatrixXd* dpm_du, Eigen::MatrixXd* dpp_du) const {
+                                               JointMatrix& dpp_dq1, StepControlMatrix* dpm_du, StepControlMatrix* dpp_du,
+                                               JointVector* p_minus, JointVector* p_plus) const {
   const int n = dof(), m = controls();
   if (s_) throw std::invalid_argument("legendre_jacobians: the Lobatto schemes' discrete Lagrangians are implicit (midpoint, trapezoid)");
   if (q0.size() != n || q1.size() != n) throw std::invalid_argument("legendre_jacobians: q0 and q1 must have " + std::to_string(n) + " entries");
@@ -300,8 +299,10 @@ void VariationalIntegrator::legendre_jacobians(const Eigen::Ref<const Eigen::Vec
     const JointMatrix dG0 = 0.5 * (J0.Lqq + fq0) - ih * (J0.Lqv + fv0), dG1 = 0.5 * (J0.Lqq + fq0) + ih * (J0.Lqv + fv0);
     dpm_dq0 = dLv0 - 0.5 * h * dG0, dpm_dq1 = dLv1 - 0.5 * h * dG1;
     dpp_dq0 = dLv0 + 0.5 * h * dG0, dpp_dq1 = dLv1 + 0.5 * h * dG1;
-    if (dpm_du) *dpm_du = -0.5 * h * Eigen::MatrixXd(fu0);
-    if (dpp_du) *dpp_du = 0.5 * h * Eigen::MatrixXd(fu0);
+    if (dpm_du) *dpm_du = -0.5 * h * fu0;
+    if (dpp_du) *dpp_du = 0.5 * h * fu0;
+    if (p_minus) *p_minus = J0.Lv - 0.5 * h * (J0.Lq + f0);
+    if (p_plus) *p_plus = J0.Lv + 0.5 * h * (J0.Lq + f0);
     return;
   }
   // trapezoid: p⁻ = ½ (L_v(q0) + L_v(q1)) − (h/2)(L_q + f)(q0), p⁺ = ½ (…) + (h/2)(L_q + f)(q1), all at v
@@ -317,12 +318,14 @@ void VariationalIntegrator::legendre_jacobians(const Eigen::Ref<const Eigen::Vec
   dpp_dq0 = dLv_dq0 + 0.5 * h * dG1_dq0, dpp_dq1 = dLv_dq1 + 0.5 * h * dG1_dq1;
   if (dpm_du) {
     dpm_du->setZero(n, 2 * m);
-    if (m) dpm_du->leftCols(m) = -0.5 * h * Eigen::MatrixXd(fu0);
+    if (m) dpm_du->leftCols(m) = -0.5 * h * fu0;
   }
   if (dpp_du) {
     dpp_du->setZero(n, 2 * m);
-    if (m) dpp_du->rightCols(m) = 0.5 * h * Eigen::MatrixXd(fu1);
+    if (m) dpp_du->rightCols(m) = 0.5 * h * fu1;
   }
+  if (p_minus) *p_minus = 0.5 * (J0.Lv + J1.Lv) - 0.5 * h * (J0.Lq + f0);
+  if (p_plus) *p_plus = 0.5 * (J0.Lv + J1.Lv) + 0.5 * h * (J1.Lq + f1);
 }
 
 long VariationalIntegrator::simulate(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& p0,

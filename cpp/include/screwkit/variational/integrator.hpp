@@ -14,6 +14,8 @@ namespace screwkit::variational {
 
 /// n×m control-derivative matrix (m ≤ kMaxDof controls) held on the stack.
 using ControlMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
+/// n × s·m derivative of a step's momenta in its control samples (s ≤ 2 explicit-L_d samples), on the stack.
+using StepControlMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, 2 * kMaxDof>;
 
 /// A Lagrangian control force f_L(q, v, u) ∈ T*Q: generalised forces (n) from m controls u, with
 /// its derivatives (for Newton and for DMOC's Jacobians).
@@ -80,6 +82,11 @@ class VariationalIntegrator {
   /// Control samples per step (s) and their nodes c_l ∈ [0, 1] within the step.
   int samples() const noexcept { return static_cast<int>(nodes_.size()); }
   const std::vector<double>& nodes() const noexcept { return nodes_; }
+  /// The quadrature weights b_l of those nodes (Σ b_l = 1): ∫₀ʰ g dt ≈ h Σ b_l g(c_l h), of the scheme's order.
+  const std::vector<double>& weights() const noexcept { return weights_; }
+  const Lagrangian& lagrangian() const noexcept { return L_; }
+  /// The control force (null without one).
+  const Force* control_force() const noexcept { return force_; }
   /// Controls per sample (the force's m; 0 without a force).
   int controls() const noexcept { return force_ ? force_->controls() : 0; }
 
@@ -96,9 +103,11 @@ class VariationalIntegrator {
                 JointVector& p_minus, JointVector& p_plus) const;
   /// Derivatives of legendre()'s p⁻ and p⁺ with respect to q0, q1 (n×n each) and to the step's
   /// controls (n × s·m, sample-major; both may be null): the blocks of DMOC's constraint Jacobians.
+  /// p⁻ and p⁺ themselves go to the non-null `p_minus`, `p_plus`. Allocates nothing.
   void legendre_jacobians(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& q1,
                           const double* u, JointMatrix& dpm_dq0, JointMatrix& dpm_dq1, JointMatrix& dpp_dq0,
-                          JointMatrix& dpp_dq1, Eigen::MatrixXd* dpm_du, Eigen::MatrixXd* dpp_du) const;
+                          JointMatrix& dpp_dq1, StepControlMatrix* dpm_du, StepControlMatrix* dpp_du,
+                          JointVector* p_minus = nullptr, JointVector* p_plus = nullptr) const;
   /// N steps from (q0, p0), writing q_k and p_k for k = 0, every, 2·every, … ≤ N (N / every + 1
   /// rows of n each) to Q and P; `controls` holds N·s·m values (step-major; null: zero controls).
   /// Returns the total Newton iterations.
@@ -117,9 +126,9 @@ class VariationalIntegrator {
   double h_;
   Scheme scheme_;
   NewtonOptions opt_;
-  std::vector<double> nodes_;
+  std::vector<double> nodes_, weights_;
   int s_ = 0;                   // Lobatto stages
-  double a_[3][3] = {}, abar_[3][3] = {}, b_[3] = {};
+  double a_[3][3] = {}, abar_[3][3] = {};
 };
 
 }  // namespace screwkit::variational

@@ -1,0 +1,108 @@
+#include "screwkit/dmoc/transcription.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace screwkit::dmoc {
+
+using variational::Scheme;
+
+Transcription::Transcription(const variational::VariationalIntegrator& integrator, long N,
+                             const Eigen::VectorXd& qd_start, const Eigen::VectorXd& qd_end)
+    : vi_(integrator), N_(N), n_(integrator.dof()), sm_(integrator.samples() * integrator.controls()) {
+  if (integrator.scheme() != Scheme::Midpoint && integrator.scheme() != Scheme::Trapezoid)
+    throw std::invalid_argument("Transcription: DMOC needs an explicit discrete Lagrangian (midpoint or trapezoid)");
+  if (N < 1) throw std::invalid_argument("Transcription: N must be >= 1, got " + std::to_string(N));
+  if (qd_start.size() != n_ || qd_end.size() != n_)
+    throw std::invalid_argument("Transcription: the boundary velocities must have " + std::to_string(n_) + " entries");
+  if (!qd_start.allFinite() || !qd_end.allFinite())
+    throw std::invalid_argument("Transcription: the boundary velocities must be finite");
+  qd0_ = qd_start, qdT_ = qd_end;
+}
+
+Block Transcription::block(long e_begin, long e_end) const {
+  if (!(0 <= e_begin && e_begin < e_end && e_end <= N_ + 1))
+    throw std::invalid_argument("Transcription::block: need 0 <= e_begin < e_end <= N + 1 = " + std::to_string(N_ + 1));
+  Block b;
+  b.e_begin = e_begin, b.e_end = e_end;
+  b.u_begin = b.q_begin = std::max(e_begin - 1, 0L);  // equation e involves steps e − 1 and e
+  b.u_end = std::min(e_end, N_);
+  b.q_end = b.u_end + 1;
+  return b;
+}
+
+void Transcription::evaluate(const Block& b, const double* q, const double* u, double* c, double* jac) const {
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const int n = n_, sm = sm_, R = rows(b), C = cols(b);
+  const long q_cols = (b.q_end - b.q_begin) * n;
+  Eigen::Map<Eigen::VectorXd> cv(c, R);
+  cv.setZero();
+  Eigen::Map<RowMajor> J(jac, jac ? R : 0, jac ? C : 0);
+  if (jac) J.setZero();
+  auto qk = [&](long j) { return Eigen::Map<const Eigen::VectorXd>(q + (j - b.q_begin) * n, n); };
+  auto q_col = [&](long j) { return static_cast<int>((j - b.q_begin) * n); };
+  auto u_col = [&](long k) { return static_cast<int>(q_cols + (k - b.u_begin) * sm); };
+  auto row = [&](long e) { return static_cast<int>((e - b.e_begin) * n); };
+  auto add = [&](long e, int col, const auto& M, double sign) {
+    if (jac && M.cols()) J.block(row(e), col, n, M.cols()) += sign * M;
+  };
+  JointMatrix a0, a1, b0, b1;
+  variational::StepControlMatrix au, bu;
+  JointVector pm, pp;
+  for (long k = b.u_begin; k < b.u_end; ++k) {  // step k: −p⁻_k into equation k, +p⁺_k into equation k + 1
+    vi_.legendre_jacobians(qk(k), qk(k + 1), sm ? u + (k - b.u_begin) * sm : nullptr, a0, a1, b0, b1, jac ? &au : nullptr,
+                           jac ? &bu : nullptr, &pm, &pp);
+    if (k >= b.e_begin) {
+      cv.segment(row(k), n) -= pm;
+      add(k, q_col(k), a0, -1.0), add(k, q_col(k + 1), a1, -1.0);
+      if (jac) add(k, u_col(k), au, -1.0);
+    }
+    if (k + 1 < b.e_end) {
+      cv.segment(row(k + 1), n) += pp;
+      add(k + 1, q_col(k), b0, 1.0), add(k + 1, q_col(k + 1), b1, 1.0);
+      if (jac) add(k + 1, u_col(k), bu, 1.0);
+    }
+  }
+  variational::LagrangianJet jet;
+  if (b.e_begin == 0) {  // (2.8): D₂L(q_0, q̇⁰) − p⁻_0
+    vi_.lagrangian().eval(qk(0), qd0_, jet, jac != nullptr);
+    cv.head(n) += jet.Lv;
+    if (jac) add(0, q_col(0), jet.Lqv.transpose(), 1.0);
+  }
+  if (b.e_end == N_ + 1) {  // (2.9): p⁺_{N−1} − D₂L(q_N, q̇ᵀ)
+    vi_.lagrangian().eval(qk(N_), qdT_, jet, jac != nullptr);
+    cv.tail(n) -= jet.Lv;
+    if (jac) add(N_, q_col(N_), jet.Lqv.transpose(), -1.0);
+  }
+}
+
+std::vector<std::pair<int, int>> Transcription::sparsity(const Block& b) const {
+  const long q_cols = (b.q_end - b.q_begin) * n_;
+  std::vector<std::pair<int, int>> nz;
+  nz.reserve(static_cast<std::size_t>(rows(b)) * (3 * n_ + 2 * sm_));
+  for (long e = b.e_begin; e < b.e_end; ++e)
+    for (int i = 0; i < n_; ++i) {
+      const int r = static_cast<int>((e - b.e_begin) * n_ + i);
+      for (long j = std::max(e - 1, 0L); j <= std::min(e + 1, N_); ++j)
+        for (int l = 0; l < n_; ++l) nz.emplace_back(r, static_cast<int>((j - b.q_begin) * n_ + l));
+      for (long k = std::max(e - 1, 0L); k <= std::min(e, N_ - 1); ++k)
+        for (int l = 0; l < sm_; ++l) nz.emplace_back(r, static_cast<int>(q_cols + (k - b.u_begin) * sm_ + l));
+    }
+  return nz;
+}
+
+Eigen::VectorXd Transcription::effort_weights(const Eigen::VectorXd& R) const {
+  const int m = vi_.controls(), s = vi_.samples();
+  if (R.size() != 0 && R.size() != m)
+    throw std::invalid_argument("Transcription::effort_weights: R must have " + std::to_string(m) + " entries");
+  if (R.size() && !(R.allFinite() && (R.array() > 0.0).all()))
+    throw std::invalid_argument("Transcription::effort_weights: R must be finite and positive");
+  Eigen::VectorXd w(N_ * sm_);
+  for (long k = 0; k < N_; ++k)
+    for (int l = 0; l < s; ++l)
+      for (int j = 0; j < m; ++j) w[k * sm_ + l * m + j] = vi_.h() * vi_.weights()[l] * (R.size() ? R[j] : 1.0);
+  return w;
+}
+
+}  // namespace screwkit::dmoc
