@@ -6,7 +6,7 @@ quaternions are [s, x, y, z] (scalar first).
 """
 
 from ._core import Chain
-from . import control, dynamics, ik, lie, motion, poly, robots, variational
+from . import control, dmoc, dynamics, ik, lie, motion, poly, robots, variational
 
-__all__ = ["Chain", "control", "dynamics", "ik", "lie", "motion", "poly", "robots", "variational"]
+__all__ = ["Chain", "control", "dmoc", "dynamics", "ik", "lie", "motion", "poly", "robots", "variational"]
 __version__ = "0.1.0"

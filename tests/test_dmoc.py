@@ -1,0 +1,274 @@
+"""DMOC (Ober-Blöbaum, Junge & Marsden, section 2): the transcription's equations and Jacobians,
+and the three standard problems solved with IPOPT (and SNOPT) through Drake: the low-thrust orbit
+transfer (forced Noether, order-2 convergence, replay), the two-link arm against Drake's
+DirectCollocation, and a PUMA 560 point-to-point move replayed in Drake's simulator."""
+
+import numpy as np
+import pytest
+
+from screwkit import dmoc, dynamics, robots, variational
+
+from random_chains import random_screw_chain
+
+
+def slope(h, err):
+    return np.polyfit(np.log(h), np.log(err), 1)[0]
+
+
+@pytest.fixture(scope="module")
+def orbit_solutions():
+    return {N: dmoc.orbit_transfer(N).solve() for N in (25, 50, 100, 200, 400)}
+
+
+@pytest.mark.parametrize("method", ["midpoint", "trapezoid"])
+@pytest.mark.parametrize("system", ["kepler", "chain"])
+def test_jacobian_blocks_match_central_differences_and_the_sparsity(method, system):
+    rng = np.random.default_rng(3)
+    if system == "kepler":
+        L, force, n, N = variational.KeplerPolar(), variational.PolarThrust(), 2, 7
+    else:
+        chain = random_screw_chain(11, "RRPR").with_joint_dynamics(damping=rng.uniform(0.1, 1, 4), armature=rng.uniform(0, 0.1, 4))
+        L, n, N = variational.ChainLagrangian(dynamics.Dynamics(chain)), 4, 6
+        force = variational.JointTorques(n, chain.damping)
+    vi = variational.VariationalIntegrator(L, 0.05, method, force)
+    tr = dmoc.Transcription(vi, N, rng.normal(size=n), rng.normal(size=n))
+    assert tr.num_variables == (N + 1) * n + N * vi.samples * force.controls
+    assert tr.num_equations == (N + 1) * n
+    for e0, e1 in [(0, N + 1), (0, 1), (0, 3), (2, 5), (N - 1, N + 1), (N, N + 1)]:
+        b = tr.block(e0, e1)
+        rows, cols = tr.shape(b)
+        x = 0.3 * rng.normal(size=cols)
+        if system == "kepler":
+            x[:(b.q_end - b.q_begin) * n:2] += 2.0   # radii near 2
+        c, J = tr.evaluate(b, x, True)
+        assert np.array_equal(c, tr.evaluate(b, x))
+        eps = 1e-6
+        Jn = np.column_stack([(tr.evaluate(b, x + eps * e) - tr.evaluate(b, x - eps * e)) / (2 * eps) for e in np.eye(cols)])
+        assert np.abs(J - Jn).max() < 1e-7 * max(1.0, np.abs(J).max())
+        nz = tr.sparsity(b)
+        mask = np.zeros((rows, cols), bool)
+        mask[nz[:, 0], nz[:, 1]] = True
+        assert len(nz) == mask.sum()                     # no duplicates
+        assert not np.any(J[~mask])                      # every non-zero is in the pattern
+        assert np.abs(Jn[~mask]).max(initial=0.0) < 1e-8  # and the pattern is the true structure
+
+
+@pytest.mark.parametrize("method", ["midpoint", "trapezoid"])
+def test_a_forward_simulation_satisfies_the_equations(method):
+    """The equations are the paper's conditions: a trajectory of the forced variational integrator
+    from (q0, p0 = D2 L(q0, qd0)) with any controls satisfies 2.8, 2.10d and 2.9 (with qdT its own
+    final velocity) to rounding."""
+    rng = np.random.default_rng(5)
+    chain = robots.get("ur5").with_joint_dynamics(damping=np.full(6, 0.2))
+    L = variational.ChainLagrangian(dynamics.Dynamics(chain))
+    force = variational.JointTorques(6, chain.damping)
+    vi = variational.VariationalIntegrator(L, 0.01, method, force)
+    N = 40
+    q0, qd0 = rng.uniform(-1, 1, 6), rng.normal(size=6)
+    U = rng.normal(size=(N, vi.samples, 6))
+    Q, P = vi.simulate(q0, L.momentum(q0, qd0), N, U)
+    prob = dmoc.Problem(L, N, N * 0.01, q0, qd0, Q[-1], L.velocity(Q[-1], P[-1]), force=force, method=method)
+    assert np.abs(prob.residuals(Q, U)).max() < 1e-10 * np.abs(P).max()
+    assert np.abs(prob.residuals(Q + 1e-4, U)).max() > 1e-7      # and they can fail
+
+
+def test_orbit_transfer_forced_noether_and_boundary_momenta(orbit_solutions):
+    prob, sol = dmoc.orbit_transfer(100), orbit_solutions[100]
+    assert sol.success and sol.iterations > 0 and sol.evaluations > 0
+    assert sol.kkt["primal"] < 1e-10 and sol.kkt["dual"] < 1e-6
+    L = variational.KeplerPolar()
+    assert np.abs(sol.q[0] - [1.0, 0.0]).max() == 0 and sol.q[-1, 0] == 2.0
+    # 2.8 and 2.9: the discrete momenta at the ends are the continuous ones of the circular orbits
+    assert np.allclose(sol.p[0], L.momentum([1, 0], [0, 1]), rtol=0, atol=1e-12)
+    assert np.allclose(sol.p[-1], L.momentum(sol.q[-1], [0, 8**-0.5]), rtol=0, atol=1e-12)
+    # forced Noether: the change of the angular momentum p_phi is the summed discrete control
+    # torque f^- + f^+ = h r_mid u (midpoint), step by step and in total
+    r_mid = 0.5 * (sol.q[1:, 0] + sol.q[:-1, 0])
+    impulse = prob.h * r_mid * sol.u[:, 0, 0]
+    assert abs((sol.p[-1, 1] - sol.p[0, 1]) - impulse.sum()) <= 1e-10 * abs(sol.p[-1, 1] - sol.p[0, 1])
+    assert np.abs(np.diff(sol.p[:, 1]) - impulse).max() <= 1e-10 * np.abs(impulse).max()
+    # the solution is a true discrete trajectory: the integrator driven by sol.u reproduces it
+    vi = variational.VariationalIntegrator(L, prob.h, "midpoint", variational.PolarThrust())
+    Q, P = vi.simulate(sol.q[0], sol.p[0], prob.N, sol.u)
+    assert np.abs(Q - sol.q).max() < 1e-8
+    # reconstructions: at the knots and samples they give the discrete values
+    q, qd = sol.state(sol.t)
+    assert np.allclose(q, sol.q, atol=1e-14) and np.allclose(qd, sol.qd, atol=1e-13)
+    assert np.allclose(sol.control(sol.u_times.ravel()), sol.u.reshape(-1, 1), atol=1e-15)
+
+
+def test_orbit_transfer_cost_converges_at_order_2(orbit_solutions):
+    Ns = sorted(orbit_solutions)
+    J = np.array([orbit_solutions[N].cost for N in Ns])
+    h = np.array([orbit_solutions[N].t[1] for N in Ns])
+    diffs = np.abs(np.diff(J))
+    assert np.all(diffs[1:] < diffs[:-1])
+    assert abs(slope(h[:-1], diffs) - 2.0) < 0.15                # N = 25 is not yet asymptotic
+    assert abs(np.log2(diffs[-2] / diffs[-1]) - 2.0) < 0.05      # the finest pair: order 1.99
+
+
+def test_orbit_transfer_replay_reaches_the_target_orbit_at_order_2(orbit_solutions):
+    """A tight DOP853 of the continuous Kepler equations under the reconstructed control lands on
+    the circular orbit r = 2 with an error O(h^2)."""
+    from scipy.integrate import solve_ivp
+
+    errors, hs = [], []
+    for N in (25, 50, 100, 200):
+        sol = orbit_solutions[N]
+
+        def rhs(t, x, sol=sol):
+            r, _, rd, phd = x
+            u = sol.control(t)[0]
+            return [rd, phd, r * phd**2 - 1 / r**2, u / r - 2 * rd * phd / r]
+
+        res = solve_ivp(rhs, (0.0, sol.t[-1]), [1.0, 0.0, 0.0, 1.0], method="DOP853", rtol=1e-12, atol=1e-12,
+                        max_step=sol.t[1])
+        r, _, rd, phd = res.y[:, -1]
+        errors.append(max(abs(r - 2.0), abs(rd), abs(phd - 8**-0.5)))
+        hs.append(sol.t[1])
+    assert errors[-1] < 2e-4
+    assert abs(slope(hs, errors) - 2.0) < 0.15
+
+
+def test_snopt_and_trapezoid_agree(orbit_solutions):
+    sn = dmoc.orbit_transfer(50).solve("snopt")
+    assert sn.success and sn.iterations is None and sn.kkt["primal"] < 1e-10
+    assert abs(sn.cost - orbit_solutions[50].cost) < 1e-8 * orbit_solutions[50].cost
+    tz = {N: dmoc.orbit_transfer(N, method="trapezoid").solve() for N in (50, 100, 200)}
+    assert all(s.success for s in tz.values()) and tz[100].u.shape == (100, 2, 1)
+    d1, d2 = tz[50].cost - tz[100].cost, tz[100].cost - tz[200].cost
+    assert abs(np.log2(d1 / d2) - 2.0) < 0.1                      # order 2 too, another constant
+    mid = {N: orbit_solutions[N].cost for N in (200, 400)}
+    limit_mid, limit_tz = (4 * mid[400] - mid[200]) / 3, (4 * tz[200].cost - tz[100].cost) / 3
+    assert abs(limit_tz - limit_mid) < 1e-5 * limit_mid           # the same continuous optimum
+
+
+def _direct_collocation(knots):
+    """Drake's DirectCollocation on the two-link problem (the same plant, cost int u^T u)."""
+    from pydrake.planning import DirectCollocation
+    from pydrake.solvers import SnoptSolver
+
+    from screwkit.drake import plant_from_chain
+
+    plant = plant_from_chain(dmoc.two_link_chain(), gravity=dmoc.TWO_LINK_GRAVITY).plant
+    h = 1.0 / (knots - 1)
+    dc = DirectCollocation(plant, plant.CreateDefaultContext(), knots, h, h,
+                           input_port_index=plant.get_actuation_input_port().get_index())
+    dc.AddEqualTimeIntervalsConstraints()
+    u = dc.input()
+    dc.AddRunningCost(u[0] * u[0] + u[1] * u[1])
+    prog = dc.prog()
+    prog.AddBoundingBoxConstraint(np.zeros(4), np.zeros(4), dc.initial_state())
+    xT = np.array([0.5, -0.5, 0.0, 0.0])
+    prog.AddBoundingBoxConstraint(xT, xT, dc.final_state())
+    res = SnoptSolver().Solve(prog)
+    assert res.is_success()
+    return res.get_optimal_cost(), prog.num_vars()
+
+
+def test_two_link_agrees_with_direct_collocation_with_fewer_variables():
+    dm = {N: dmoc.two_link(N).solve() for N in (20, 40, 80, 160)}
+    assert all(s.success for s in dm.values())
+    reference = (4 * dm[160].cost - dm[80].cost) / 3                  # Richardson, order 2
+    dc = {K: _direct_collocation(K) for K in (11, 21, 41, 81)}
+    assert abs(dc[21][0] - 9.0238) < 1e-4                             # FIELD-NOTES: Drake's own figure
+    assert abs(dm[160].cost - dc[81][0]) < 0.01 * dc[81][0]           # within 1% at fine N (it is 0.02%)
+    # error against the reference as a function of the number of decision variables: both of
+    # order 2 in h; DMOC's line lies below DirectCollocation's
+    v_dm = np.array([dmoc.two_link(N).transcription.num_variables for N in (20, 40, 80)], float)
+    e_dm = np.array([abs(dm[N].cost - reference) for N in (20, 40, 80)])
+    v_dc = np.array([dc[K][1] for K in (11, 21, 41, 81)], float)
+    e_dc = np.array([abs(dc[K][0] - reference) for K in (11, 21, 41, 81)])
+    assert abs(slope(v_dm, e_dm) + 2) < 0.15 and abs(slope(v_dc, e_dc) + 2) < 0.2
+    fit = np.polyfit(np.log(v_dc), np.log(e_dc), 1)
+    assert np.all(e_dm < np.exp(np.polyval(fit, np.log(v_dm))))       # less error at equal size
+
+
+@pytest.fixture(scope="module")
+def puma_solutions():
+    return {N: (dmoc.puma560_point_to_point(N), dmoc.puma560_point_to_point(N).solve()) for N in (100, 200, 400)}
+
+
+def test_puma_point_to_point_respects_the_bounds(puma_solutions):
+    prob, sol = puma_solutions[100]
+    assert sol.success and sol.kkt["primal"] < 1e-9 and sol.kkt["dual"] < 1e-6 and sol.kkt["bounds"] < 1e-6
+    limit = np.asarray(dmoc.PUMA560_TORQUE_LIMITS)
+    assert np.all(np.abs(sol.u) <= limit * (1 + 1e-7))
+    assert np.any(np.abs(sol.u) >= limit * (1 - 1e-6))              # and some are active
+    chain = dmoc.puma560_chain()
+    assert np.all(sol.q >= chain.lower - 1e-7) and np.all(sol.q <= chain.upper + 1e-7)
+    assert np.abs(sol.q[-1] - prob.qT).max() < 1e-14 and np.abs(sol.qd[[0, -1]]).max() < 1e-9
+
+
+def test_puma_replay_in_drake_reaches_the_goal(puma_solutions):
+    """Drake's simulator (RK3, error-controlled) replays the optimal torques open loop from rest:
+    the final error shrinks as O(h^2) and is below 1e-3 rad at N = 400."""
+    from screwkit.drake import simulate
+
+    chain = dmoc.puma560_chain()
+    errors, hs = [], []
+    for N, (prob, sol) in sorted(puma_solutions.items()):
+        Q, QD, _ = simulate(chain, sol.controller(), np.zeros(6), np.zeros(6), [0.0, prob.T], accuracy=1e-10,
+                            max_step=1e-3)
+        errors.append(np.abs(Q[-1] - prob.qT).max())
+        hs.append(prob.h)
+    assert errors[-1] < 1e-3
+    assert abs(slope(hs, errors) - 2.0) < 0.2
+
+
+def test_velocity_bounds_bind_and_cost_more():
+    free = dmoc.two_link(40).solve()
+    vmax = 0.8 * np.abs(np.diff(free.q, axis=0)).max() / free.t[1]
+    prob = dmoc.Problem(dmoc.two_link_chain(), 40, 1.0, np.zeros(2), np.zeros(2), [0.5, -0.5], np.zeros(2),
+                        gravity=dmoc.TWO_LINK_GRAVITY, bounds={"v": (-vmax, vmax)})
+    sol = prob.solve()
+    assert sol.success and sol.kkt["primal"] < 1e-10 and sol.kkt["dual"] < 1e-6 and sol.kkt["bounds"] < 1e-7
+    v = np.abs(np.diff(sol.q, axis=0)).max() / sol.t[1]
+    assert v <= vmax * (1 + 1e-7) and v >= vmax * (1 - 1e-6)
+    assert sol.cost > free.cost * (1 + 1e-3)
+
+
+def test_bad_input_is_refused():
+    L, F = variational.KeplerPolar(), variational.PolarThrust()
+    args = (L, 10, 5.0, [1, 0], [0, 1], [2, np.nan], [0, 0.35])
+    with pytest.raises(ValueError, match="method"):
+        dmoc.Problem(*args, force=F, method="lobatto3")
+    with pytest.raises(ValueError, match="N must"):
+        dmoc.Problem(L, 0, 5.0, *args[3:], force=F)
+    with pytest.raises(ValueError, match="T must"):
+        dmoc.Problem(L, 10, -1.0, *args[3:], force=F)
+    with pytest.raises(ValueError, match="q0 must"):
+        dmoc.Problem(L, 10, 5.0, [1, 0, 0], *args[4:], force=F)
+    with pytest.raises(ValueError, match="qd0 must be finite"):
+        dmoc.Problem(L, 10, 5.0, [1, 0], [np.nan, 1], *args[5:], force=F)
+    with pytest.raises(ValueError, match="unknown bounds"):
+        dmoc.Problem(*args, force=F, bounds={"torque": (-1, 1)})
+    with pytest.raises(ValueError, match="lower <= upper"):
+        dmoc.Problem(*args, force=F, bounds={"u": (1, -1)})
+    with pytest.raises(ValueError, match="violates the q bounds"):
+        dmoc.Problem(*args, force=F, bounds={"q": ([1.5, -10], [3, 10])})
+    with pytest.raises(ValueError, match="effort"):
+        dmoc.Problem(*args, force=F, effort=[-1.0])
+    with pytest.raises(ValueError, match="system"):
+        dmoc.Problem("kepler", *args[1:], force=F)
+    with pytest.raises(ValueError, match="solver"):
+        dmoc.Problem(*args, force=F).solve("cplex")
+    vi = variational.VariationalIntegrator(L, 0.1, "lobatto3", F)
+    with pytest.raises(ValueError, match="midpoint or trapezoid"):
+        dmoc.Transcription(vi, 5, [0, 1], [0, 1])
+    tr = dmoc.Transcription(variational.VariationalIntegrator(L, 0.1, "midpoint", F), 5, [0, 1], [0, 1])
+    with pytest.raises(ValueError, match="e_begin"):
+        tr.block(3, 3)
+    with pytest.raises(ValueError, match="x"):
+        tr.evaluate(tr.block(0, 6), np.zeros(3))
+    with pytest.raises(ValueError, match="radius"):
+        tr.evaluate(tr.block(0, 6), np.zeros(tr.shape(tr.block(0, 6))[1]))
+
+
+def test_effort_weights_are_the_quadrature():
+    prob = dmoc.orbit_transfer(20, method="trapezoid")
+    w = prob.weights.reshape(20, 2)
+    assert np.allclose(w, prob.h / 2) and abs(w.sum() - prob.T) < 1e-12
+    weighted = dmoc.two_link(10, method="midpoint")
+    R = dmoc.Problem(weighted.system, 10, 1.0, np.zeros(2), np.zeros(2), [0.5, -0.5], np.zeros(2), effort=[1.0, 4.0])
+    assert np.allclose(R.weights.reshape(10, 2), [[0.1, 0.4]] * 10)
