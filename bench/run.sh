@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Builds and runs the benchmarks (screwkit vs Pinocchio: kinematics; screwkit vs EAIK and IK-Geo:
 # closed-form IK; screwkit vs IK-Geo: general 6R IK; interpolated motions and path-following IK, C++
-# and Python; variational integrators vs Drake RK3 and Pinocchio ABA) and writes bench/results.md.
+# and Python; variational integrators vs Drake RK3 and Pinocchio ABA; DMOC vs Drake's DirectCollocation)
+# and writes bench/results.md.
 #
 #   bench/run.sh                      # uses $PYTHON, else the python on PATH (an active venv)
 #   BUILD_DIR=/tmp/bench-build PYTHON=/path/to/python bench/run.sh
 #   PIN_CPU=1 bench/run.sh            # pin all runs to CPU 1 with taskset (default: CPU 1 if >1 CPU)
 #   EXTRA_CXX_FLAGS=-march=native bench/run.sh   # applied to screwkit AND the header-only Pinocchio
-#   SECTIONS=ik bench/run.sh          # only the IK benchmarks (default: "kinematics ik motion variational"); OUT gets only them
+#   SECTIONS=ik bench/run.sh          # only the IK benchmarks (default: "kinematics ik motion variational dmoc"); OUT gets only them
 #
 # The Python interpreter must have screwkit, numpy and (for the comparisons) pin, eaik and ik-geo importable; its
 # site-packages also provide Eigen (cmeel-eigen) and Pinocchio's CMake package for the C++ build.
@@ -23,7 +24,7 @@ EXTRA_CXX_FLAGS="${EXTRA_CXX_FLAGS:-}"
 CXX_ROUNDS="${CXX_ROUNDS:-501}"
 PY_ROUNDS="${PY_ROUNDS:-101}"
 IK_CHECK="${IK_CHECK:-10000}"   # poses per robot for the IK accuracy columns
-SECTIONS="${SECTIONS:-kinematics ik motion variational}"
+SECTIONS="${SECTIONS:-kinematics ik motion variational dmoc}"
 OUT="${OUT:-$HERE/results.md}"
 has() { [[ " $SECTIONS " == *" $1 "* ]]; }
 
@@ -139,6 +140,12 @@ CXX_ID="$("$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$BUILD_DIR/CMakeCache.tx
     echo "## Variational integrators vs Drake RK3, RK5 and Pinocchio ABA at equal accuracy (\`bench_variational.py\`)"
     echo
     (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_variational.py") || echo "- **bench_variational.py exited with status $?**"
+    echo
+  fi
+  if has dmoc; then
+    echo "## DMOC vs Drake's DirectCollocation (\`bench_dmoc.py\`)"
+    echo
+    (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_dmoc.py") || echo "- **bench_dmoc.py exited with status $?**"
     echo
   fi
 } >"$OUT.tmp"

@@ -110,22 +110,9 @@ def test_orbit_transfer_cost_converges_at_order_2(orbit_solutions):
 def test_orbit_transfer_replay_reaches_the_target_orbit_at_order_2(orbit_solutions):
     """A tight DOP853 of the continuous Kepler equations under the reconstructed control lands on
     the circular orbit r = 2 with an error O(h^2)."""
-    from scipy.integrate import solve_ivp
-
-    errors, hs = [], []
-    for N in (25, 50, 100, 200):
-        sol = orbit_solutions[N]
-
-        def rhs(t, x, sol=sol):
-            r, _, rd, phd = x
-            u = sol.control(t)[0]
-            return [rd, phd, r * phd**2 - 1 / r**2, u / r - 2 * rd * phd / r]
-
-        res = solve_ivp(rhs, (0.0, sol.t[-1]), [1.0, 0.0, 0.0, 1.0], method="DOP853", rtol=1e-12, atol=1e-12,
-                        max_step=sol.t[1])
-        r, _, rd, phd = res.y[:, -1]
-        errors.append(max(abs(r - 2.0), abs(rd), abs(phd - 8**-0.5)))
-        hs.append(sol.t[1])
+    Ns = (25, 50, 100, 200)
+    errors = [dmoc.orbit_replay_miss(orbit_solutions[N]) for N in Ns]
+    hs = [orbit_solutions[N].t[1] for N in Ns]
     assert errors[-1] < 2e-4
     assert abs(slope(hs, errors) - 2.0) < 0.15
 
@@ -144,26 +131,12 @@ def test_snopt_and_trapezoid_agree(orbit_solutions):
 
 
 def _direct_collocation(knots):
-    """Drake's DirectCollocation on the two-link problem (the same plant, cost int u^T u)."""
-    from pydrake.planning import DirectCollocation
-    from pydrake.solvers import SnoptSolver
+    from screwkit.drake import direct_collocation
 
-    from screwkit.drake import plant_from_chain
-
-    plant = plant_from_chain(dmoc.two_link_chain(), gravity=dmoc.TWO_LINK_GRAVITY).plant
-    h = 1.0 / (knots - 1)
-    dc = DirectCollocation(plant, plant.CreateDefaultContext(), knots, h, h,
-                           input_port_index=plant.get_actuation_input_port().get_index())
-    dc.AddEqualTimeIntervalsConstraints()
-    u = dc.input()
-    dc.AddRunningCost(u[0] * u[0] + u[1] * u[1])
-    prog = dc.prog()
-    prog.AddBoundingBoxConstraint(np.zeros(4), np.zeros(4), dc.initial_state())
-    xT = np.array([0.5, -0.5, 0.0, 0.0])
-    prog.AddBoundingBoxConstraint(xT, xT, dc.final_state())
-    res = SnoptSolver().Solve(prog)
-    assert res.is_success()
-    return res.get_optimal_cost(), prog.num_vars()
+    res = direct_collocation(dmoc.two_link_chain(), knots, 1.0, np.zeros(2), np.zeros(2), [0.5, -0.5], np.zeros(2),
+                             gravity=dmoc.TWO_LINK_GRAVITY)
+    assert res.success
+    return res.cost, res.variables
 
 
 def test_two_link_agrees_with_direct_collocation_with_fewer_variables():

@@ -12,6 +12,9 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.parametrize("script, figures", [
     ("motion_frames.py", ["frames.png", "projected.png"]),
     ("path_following.py", ["path_following.png"]),
+    ("dmoc_orbit.py", ["dmoc_orbit.png"]),
+    ("dmoc_two_link.py", ["dmoc_two_link.png"]),
+    ("dmoc_puma.py", ["dmoc_puma.png"]),
 ])
 def test_example_writes_its_figures(tmp_path, script, figures):
     res = subprocess.run([sys.executable, str(ROOT / "examples" / script), str(tmp_path)], capture_output=True,

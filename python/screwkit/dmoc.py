@@ -47,7 +47,8 @@ from ._core import dmoc as _d
 Transcription = _d.Transcription
 Block = _d.Block
 
-__all__ = ["Problem", "Solution", "Transcription", "Block", "orbit_transfer", "two_link", "two_link_chain",
+__all__ = ["Problem", "Solution", "Transcription", "Block", "orbit_transfer", "orbit_replay_miss", "two_link",
+           "two_link_chain",
            "puma560_chain", "puma560_point_to_point", "PUMA560_ARMATURE", "PUMA560_TORQUE_LIMITS", "TWO_LINK_GRAVITY"]
 
 # Columns (variables) per constraint block: each call into Drake costs a fixed ~20 us plus ~1 us per
@@ -414,6 +415,23 @@ def orbit_transfer(N: int = 100, method: str = "midpoint", r0: float = 1.0, rT: 
     return Problem(_variational.KeplerPolar(1.0, gm), N, T, [r0, 0.0], [0.0, math.sqrt(gm / r0**3)],
                    [rT, np.nan], [0.0, math.sqrt(gm / rT**3)], force=_variational.PolarThrust(), method=method,
                    bounds={"q": ([0.1 * min(r0, rT), -np.inf], [np.inf, np.inf])})
+
+
+def orbit_replay_miss(sol: Solution, r0: float = 1.0, rT: float = 2.0, gm: float = 1.0) -> float:
+    """How far a replay of an orbit_transfer solution misses the target orbit: scipy's DOP853 (rtol
+    = atol = 1e-12, steps <= h) integrates the continuous equations r'' = r phi'^2 - gm / r^2,
+    (r^2 phi')' = r u under ``sol.control(t)`` from the initial circular orbit; returns
+    max(|r - rT|, |r'|, |phi' - sqrt(gm / rT^3)|) at T."""
+    from scipy.integrate import solve_ivp
+
+    def rhs(t, x):
+        r, _, rd, phd = x
+        return [rd, phd, r * phd**2 - gm / r**2, sol.control(t)[0] / r - 2 * rd * phd / r]
+
+    res = solve_ivp(rhs, (0.0, sol.t[-1]), [r0, 0.0, 0.0, math.sqrt(gm / r0**3)], method="DOP853", rtol=1e-12,
+                    atol=1e-12, max_step=sol.t[1])
+    r, _, rd, phd = res.y[:, -1]
+    return max(abs(r - rT), abs(rd), abs(phd - math.sqrt(gm / rT**3)))
 
 
 def two_link_chain(mass: float = 1.0, length: float = 1.0, radius: float = 0.01) -> Chain:

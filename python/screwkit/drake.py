@@ -27,6 +27,7 @@ Frames and conventions
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional, Sequence
 
@@ -62,6 +63,8 @@ __all__ = [
     "chain_from_urdf",
     "ControllerSystem",
     "simulate",
+    "DirectCollocationResult",
+    "direct_collocation",
 ]
 
 _MOVING_TYPES = {"revolute": "R", "prismatic": "P"}
@@ -605,3 +608,74 @@ def simulate(
         Q[k], QD[k] = x[:n], x[n:]
         TAU[k] = ctrl.get_output_port(0).Eval(cctx)
     return Q, QD, TAU
+
+
+@dataclass
+class DirectCollocationResult:
+    """What :func:`direct_collocation` found, at the knots ``t`` (K,)."""
+
+    cost: float
+    variables: int          # decision variables
+    success: bool
+    solve_time: float       # s
+    t: np.ndarray
+    q: np.ndarray           # (K, n)
+    qd: np.ndarray          # (K, n)
+    u: np.ndarray           # (K, n)
+
+
+def direct_collocation(
+    chain: Chain,
+    knots: int,
+    T: float,
+    q0,
+    qd0,
+    qT,
+    qdT,
+    *,
+    gravity: Sequence[float] = (0.0, 0.0, -9.81),
+    torque_limits=None,
+    joint_limits: bool = False,
+    solver: str = "snopt",
+) -> DirectCollocationResult:
+    """Drake's ``DirectCollocation`` (cubic states, first-order-hold inputs, collocation at the
+    interval midpoints) on the minimum-effort problem DMOC solves: the plant
+    :func:`plant_from_chain` builds, ``knots`` equally spaced knots over [0, T], fixed boundary
+    states, cost int u^T u (Drake's trapezoid over the knots), optional symmetric
+    ``torque_limits`` (n,) and the chain's joint limits at the knots. The anchor for
+    :mod:`screwkit.dmoc`."""
+    import time
+
+    from pydrake.planning import DirectCollocation
+    from pydrake.solvers import IpoptSolver, SnoptSolver
+
+    n = chain.dof
+    if knots < 2:
+        raise ValueError(f"knots must be >= 2, got {knots}")
+    boundary = [np.asarray(x, dtype=float) for x in (q0, qd0, qT, qdT)]
+    if any(x.shape != (n,) or not np.all(np.isfinite(x)) for x in boundary):
+        raise ValueError(f"q0, qd0, qT and qdT must be finite ({n},) arrays")
+    plant = plant_from_chain(chain, gravity=gravity).plant
+    h = T / (knots - 1)
+    dc = DirectCollocation(plant, plant.CreateDefaultContext(), knots, h, h,
+                           input_port_index=plant.get_actuation_input_port().get_index())
+    dc.AddEqualTimeIntervalsConstraints()
+    u = dc.input()
+    dc.AddRunningCost(sum(u[i] * u[i] for i in range(n)))
+    prog = dc.prog()
+    x0, xT = np.r_[boundary[0], boundary[1]], np.r_[boundary[2], boundary[3]]
+    prog.AddBoundingBoxConstraint(x0, x0, dc.initial_state())
+    prog.AddBoundingBoxConstraint(xT, xT, dc.final_state())
+    lim = None if torque_limits is None else np.broadcast_to(np.asarray(torque_limits, dtype=float), (n,))
+    for k in range(knots):
+        if lim is not None:
+            prog.AddBoundingBoxConstraint(-lim, lim, dc.input(k))
+        if joint_limits:
+            prog.AddBoundingBoxConstraint(np.asarray(chain.lower), np.asarray(chain.upper), dc.state(k)[:n])
+    s = {"snopt": SnoptSolver, "ipopt": IpoptSolver}[solver]()
+    start = time.perf_counter()
+    res = s.Solve(prog)
+    elapsed = time.perf_counter() - start
+    X, U = dc.GetStateSamples(res), dc.GetInputSamples(res)
+    return DirectCollocationResult(float(res.get_optimal_cost()), int(prog.num_vars()), bool(res.is_success()),
+                                   elapsed, np.asarray(dc.GetSampleTimes(res)), X[:n].T, X[n:].T, U.T)
