@@ -20,9 +20,10 @@ def orbit_solutions():
     return {N: dmoc.orbit_transfer(N).solve() for N in (25, 50, 100, 200, 400)}
 
 
+@pytest.mark.parametrize("free_time", [False, True])
 @pytest.mark.parametrize("method", ["midpoint", "trapezoid"])
 @pytest.mark.parametrize("system", ["kepler", "chain"])
-def test_jacobian_blocks_match_central_differences_and_the_sparsity(method, system):
+def test_jacobian_blocks_match_central_differences_and_the_sparsity(method, system, free_time):
     rng = np.random.default_rng(3)
     if system == "kepler":
         L, force, n, N = variational.KeplerPolar(), variational.PolarThrust(), 2, 7
@@ -31,8 +32,8 @@ def test_jacobian_blocks_match_central_differences_and_the_sparsity(method, syst
         L, n, N = variational.ChainLagrangian(dynamics.Dynamics(chain)), 4, 6
         force = variational.JointTorques(n, chain.damping)
     vi = variational.VariationalIntegrator(L, 0.05, method, force)
-    tr = dmoc.Transcription(vi, N, rng.normal(size=n), rng.normal(size=n))
-    assert tr.num_variables == (N + 1) * n + N * vi.samples * force.controls
+    tr = dmoc.Transcription(vi, N, rng.normal(size=n), rng.normal(size=n), free_time)
+    assert tr.num_variables == (N + 1) * n + N * vi.samples * force.controls + free_time
     assert tr.num_equations == (N + 1) * n
     for e0, e1 in [(0, N + 1), (0, 1), (0, 3), (2, 5), (N - 1, N + 1), (N, N + 1)]:
         b = tr.block(e0, e1)
@@ -40,6 +41,8 @@ def test_jacobian_blocks_match_central_differences_and_the_sparsity(method, syst
         x = 0.3 * rng.normal(size=cols)
         if system == "kepler":
             x[:(b.q_end - b.q_begin) * n:2] += 2.0   # radii near 2
+        if free_time:
+            x[-1] = 0.07                             # the step h
         c, J = tr.evaluate(b, x, True)
         assert np.array_equal(c, tr.evaluate(b, x))
         eps = 1e-6
@@ -189,6 +192,27 @@ def test_puma_replay_in_drake_reaches_the_goal(puma_solutions):
     assert abs(slope(hs, errors) - 2.0) < 0.2
 
 
+def test_free_final_time_is_optimal_in_T():
+    """With T free and the objective int u^T u + rho T, the optimum T* is a minimum over T: the
+    fixed-time problems at T* reproduce its cost, and those at T* (1 +- 3%) cost more."""
+    rho, chain = 2.0, dmoc.two_link_chain()
+
+    def problem(T, **kw):
+        return dmoc.Problem(chain, 50, T, np.zeros(2), np.zeros(2), [0.5, -0.5], np.zeros(2),
+                            gravity=dmoc.TWO_LINK_GRAVITY, **kw)
+
+    free = problem(1.0, free_time=True, time_weight=rho, T_bounds=(0.3, 3.0)).solve()
+    T = free.t[-1]
+    assert free.success and free.kkt["primal"] < 1e-10 and free.kkt["dual"] < 1e-6
+    assert 0.3 < T < 3.0 and abs(T - 1.0) > 1e-3                    # it moved, and not onto a bound
+    assert abs(free.u_times[-1, 0] - (T - T / 100)) < 1e-12          # sample times on the optimal grid
+    at = problem(T).solve()
+    assert abs(at.cost + rho * T - free.cost) < 1e-6 * free.cost
+    assert np.abs(at.q - free.q).max() < 1e-4
+    for f in (0.97, 1.03):
+        assert problem(T * f).solve().cost + rho * T * f > free.cost * (1 + 1e-3)
+
+
 def test_velocity_bounds_bind_and_cost_more():
     free = dmoc.two_link(40).solve()
     vmax = 0.8 * np.abs(np.diff(free.q, axis=0)).max() / free.t[1]
@@ -226,6 +250,14 @@ def test_bad_input_is_refused():
         dmoc.Problem("kepler", *args[1:], force=F)
     with pytest.raises(ValueError, match="solver"):
         dmoc.Problem(*args, force=F).solve("cplex")
+    with pytest.raises(ValueError, match="free_time"):
+        dmoc.Problem(*args, force=F, time_weight=1.0)
+    with pytest.raises(ValueError, match="T_bounds"):
+        dmoc.Problem(*args, force=F, free_time=True, T_bounds=(6.0, 9.0))
+    with pytest.raises(ValueError, match="time_weight"):
+        dmoc.Problem(*args, force=F, free_time=True, time_weight=-1.0)
+    with pytest.raises(ValueError, match="free final time"):
+        dmoc.Problem(*args, force=F, free_time=True, bounds={"v": (-1, 1)})
     vi = variational.VariationalIntegrator(L, 0.1, "lobatto3", F)
     with pytest.raises(ValueError, match="midpoint or trapezoid"):
         dmoc.Transcription(vi, 5, [0, 1], [0, 1])

@@ -19,10 +19,12 @@ Problem 2.5 (Ober-Blöbaum, Junge & Marsden) for a midpoint or trapezoid Variati
 force: variables z = [q_0 .. q_N, u_0 .. u_{N-1}] (u_k: samples * controls, sample-major), equations
 c_e = p+_{e-1} - p-_e for e = 0 .. N (n rows each) with p+_{-1} = D2 L(q_0, qd0) (2.8), p-_N =
 D2 L(q_N, qdT) (2.9) and the forced discrete Euler-Lagrange equations (2.10d) between.)doc")
-      .def(py::init([](const variational::VariationalIntegrator& vi, long N, const py::handle& qd0, const py::handle& qdT) {
-             return Transcription(vi, N, as_vector(qd0, "qd0", vi.dof()), as_vector(qdT, "qdT", vi.dof()));
+      .def(py::init([](const variational::VariationalIntegrator& vi, long N, const py::handle& qd0, const py::handle& qdT,
+                       bool free_time) {
+             return Transcription(vi, N, as_vector(qd0, "qd0", vi.dof()), as_vector(qdT, "qdT", vi.dof()), free_time);
            }),
-           arg("integrator"), arg("N"), arg("qd0"), arg("qdT"), py::keep_alive<1, 2>())
+           arg("integrator"), arg("N"), arg("qd0"), arg("qdT"), arg("free_time") = false, py::keep_alive<1, 2>())
+      .def_property_readonly("free_time", &Transcription::free_time)
       .def_property_readonly("dof", &Transcription::dof)
       .def_property_readonly("steps", &Transcription::steps)
       .def_property_readonly("step_controls", &Transcription::step_controls)
@@ -36,17 +38,19 @@ D2 L(q_N, qdT) (2.9) and the forced discrete Euler-Lagrange equations (2.10d) be
         const Array xs = checked(x, "x", {C});
         const double* q = xs.data();
         const double* u = q + (b.q_end - b.q_begin) * t.dof();
+        const double h = t.free_time() ? xs.data()[C - 1] : 0.0;
+        if (t.free_time() && !(h > 0.0)) throw py::value_error("the step h (the last entry of x) must be > 0");
         py::array_t<double> c = new_array<double>({R});
         if (!jacobian) {
-          t.evaluate(b, q, u, c.mutable_data(), nullptr);
+          t.evaluate(b, q, u, c.mutable_data(), nullptr, h);
           return py::object(std::move(c));
         }
         py::array_t<double> J = new_array<double>({R, C});
-        t.evaluate(b, q, u, c.mutable_data(), J.mutable_data());
+        t.evaluate(b, q, u, c.mutable_data(), J.mutable_data(), h);
         return py::object(py::make_tuple(c, J));
       }, arg("block"), arg("x"), arg("jacobian") = false,
-         "Residuals c (rows,) of the block from its variables x = [q[q_begin:q_end].ravel(), u[u_begin:u_end].ravel()];\n"
-         "jacobian=True: (c, dc/dx (rows, columns), dense).")
+         "Residuals c (rows,) of the block from its variables x = [q[q_begin:q_end].ravel(), u[u_begin:u_end].ravel()]\n"
+         "(and h last, when the time is free); jacobian=True: (c, dc/dx (rows, columns), dense).")
       .def("sparsity", [](const Transcription& t, const Block& b) {
         const auto nz = t.sparsity(b);
         py::array_t<long> out({static_cast<py::ssize_t>(nz.size()), py::ssize_t{2}});

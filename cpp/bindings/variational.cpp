@@ -133,11 +133,10 @@ control samples (`samples`, at the fractions `nodes` of the step) of the force's
                                     const py::handle& u) {
         const int n = vi.dof();
         const Array uu = step_controls(vi, u);
-        JointMatrix a0, a1, b0, b1;
-        StepControlMatrix au, bu;
-        vi.legendre_jacobians(VectorView(q0, "q0", n).map, VectorView(q1, "q1", n).map, u.is_none() ? nullptr : uu.data(),
-                              a0, a1, b0, b1, &au, &bu);
-        return py::make_tuple(dense(a0), dense(a1), dense(b0), dense(b1), Eigen::MatrixXd(au), Eigen::MatrixXd(bu));
+        LegendreDerivatives d;
+        vi.legendre_derivatives(VectorView(q0, "q0", n).map, VectorView(q1, "q1", n).map, u.is_none() ? nullptr : uu.data(), d);
+        return py::make_tuple(dense(d.dpm_dq0), dense(d.dpm_dq1), dense(d.dpp_dq0), dense(d.dpp_dq1),
+                              Eigen::MatrixXd(d.dpm_du), Eigen::MatrixXd(d.dpp_du));
       }, arg("q0"), arg("q1"), arg("u") = py::none(),
          "Derivatives of legendre's (p^-, p^+): (dp-/dq0, dp-/dq1, dp+/dq0, dp+/dq1, dp-/du, dp+/du), u flattened\n"
          "sample-major (n, samples * controls).")

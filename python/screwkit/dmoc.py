@@ -87,7 +87,7 @@ class Solution:
     qd: np.ndarray         # (N + 1, n) velocities with D2 L(q_k, qd_k) = p_k
     u: np.ndarray          # (N, samples, m) control samples
     u_times: np.ndarray    # (N, samples) their times
-    cost: float            # the discrete effort at the solution
+    cost: float            # the discrete objective: effort (+ time_weight * T when the time is free)
     success: bool
     status: str            # the solver's own status
     solver: str
@@ -149,7 +149,8 @@ class Problem:
     """Problem 2.5 with fixed final time T = N h (see the module docstring)."""
 
     def __init__(self, system, N: int, T: float, q0, qd0, qT, qdT, *, force=None, bounds=None,
-                 method: str = "midpoint", effort=None, gravity=(0.0, 0.0, -9.81)):
+                 method: str = "midpoint", effort=None, gravity=(0.0, 0.0, -9.81), free_time: bool = False,
+                 T_bounds=None, time_weight: float = 0.0):
         if isinstance(system, Chain):
             chain = system
             system = _variational.ChainLagrangian(_dynamics.Dynamics(chain, gravity=gravity))
@@ -173,7 +174,16 @@ class Problem:
         self.qT = _vector(qT, n, "qT", allow_nan=True)
         self.qdT = _vector(qdT, n, "qdT")
         self.integrator = _variational.VariationalIntegrator(system, self.h, method, force)
-        self.transcription = _d.Transcription(self.integrator, self.N, self.qd0, self.qdT)
+        self.free_time = bool(free_time)
+        self.transcription = _d.Transcription(self.integrator, self.N, self.qd0, self.qdT, self.free_time)
+        if not (np.isfinite(time_weight) and time_weight >= 0):
+            raise ValueError(f"time_weight must be finite and >= 0, got {time_weight!r}")
+        self.time_weight = float(time_weight)
+        if not self.free_time and (T_bounds is not None or time_weight):
+            raise ValueError("T_bounds and time_weight need free_time=True")
+        self.T_bounds = (0.1 * self.T, 10.0 * self.T) if T_bounds is None else tuple(map(float, T_bounds))
+        if not (len(self.T_bounds) == 2 and 0 < self.T_bounds[0] <= self.T <= self.T_bounds[1] < np.inf):
+            raise ValueError(f"T_bounds must be 0 < lower <= T <= upper < inf, got {T_bounds!r}")
         self.samples, self.m = self.integrator.samples, force.controls
         self.effort = None if effort is None else _vector(effort, self.m, "effort")
         self.weights = self.transcription.effort_weights(self.effort)
@@ -185,6 +195,8 @@ class Problem:
         self.q_bounds = _pair(bounds.get("q", (-inf, inf)), n, "q")
         self.u_bounds = _pair(bounds.get("u", (-inf, inf)), self.m, "u")
         self.v_bounds = _pair(bounds["v"], n, "v") if "v" in bounds else None
+        if self.v_bounds is not None and self.free_time:
+            raise ValueError("velocity bounds are not supported with a free final time")
         lo, hi = self.q_bounds
         if np.any((self.q0 < lo) | (self.q0 > hi)) or np.any((self.qT < lo) | (self.qT > hi)):  # NaN compares False
             raise ValueError("q0 or qT violates the q bounds")
@@ -198,6 +210,11 @@ class Problem:
         n, sm = tr.dof, tr.step_controls
         per = max(1, _BLOCK_COLUMNS // (n + sm))   # steps per block: ~ (B + 2) n + (B + 1) sm columns
         return [tr.block(e, min(e + per, self.N + 1)) for e in range(0, self.N + 1, per)]
+
+    def _block_x(self, b, q, u, h):
+        """A block's variables [q[q_begin:q_end], u[u_begin:u_end] (, h)], flat."""
+        x = np.r_[q[b.q_begin:b.q_end].ravel(), u[b.u_begin:b.u_end].ravel()]
+        return np.r_[x, h] if self.free_time else x
 
     def q_scaling(self) -> np.ndarray:
         """The scale s of each coordinate in the solver's variables q = s * y: s_i proportional to
@@ -229,9 +246,8 @@ class Problem:
         try:
             for b in self._blocks():
                 rows = slice(b.e_begin * n, b.e_end * n)
-                x = np.r_[q[b.q_begin:b.q_end].ravel(), u[b.u_begin:b.u_end].ravel()]
-                c[rows], J = tr.evaluate(b, x, True)
-                Ju[rows, b.u_begin * sm:b.u_end * sm] = J[:, (b.q_end - b.q_begin) * n:]
+                c[rows], J = tr.evaluate(b, self._block_x(b, q, u, self.h), True)
+                Ju[rows, b.u_begin * sm:b.u_end * sm] = J[:, (b.q_end - b.q_begin) * n:][:, :(b.u_end - b.u_begin) * sm]
         except ValueError:   # the guess leaves the system's domain
             return q, u
         # min |c + Ju u|^2, regularised at rounding level
@@ -240,11 +256,15 @@ class Problem:
         u = np.linalg.solve(A, -Ju.T @ c).reshape(N, self.samples, self.m)
         return q, np.clip(u, *self.u_bounds)
 
-    def residuals(self, q, u) -> np.ndarray:
-        """The equations c_e (2.8, 2.10d, 2.9) at (q, u), ((N + 1), n)."""
+    def residuals(self, q, u, h=None) -> np.ndarray:
+        """The equations c_e (2.8, 2.10d, 2.9) at (q, u) (and the step h, default T / N), ((N + 1), n)."""
         tr = self.transcription
         b = tr.block(0, self.N + 1)
-        x = np.concatenate([np.asarray(q, float).ravel(), np.asarray(u, float).ravel()])
+        x = np.r_[np.asarray(q, float).ravel(), np.asarray(u, float).ravel()]
+        if self.free_time:
+            x = np.r_[x, self.h if h is None else h]
+        elif h is not None and h != self.h:
+            raise ValueError("h is fixed at T / N: make the Problem with free_time=True")
         return tr.evaluate(b, x).reshape(self.N + 1, self.dof)
 
     def solve(self, solver: str = "ipopt", initial_guess=None, *, tol: float = 1e-8, max_iterations: int = 3000,
@@ -262,6 +282,7 @@ class Problem:
         sq = self.q_scaling()
         Q = prog.NewContinuousVariables(N + 1, n, "y")   # the solver's variables: q = sq * y
         U = prog.NewContinuousVariables(N, sm, "u") if sm else np.zeros((N, 0), dtype=object)
+        H = prog.NewContinuousVariables(1, "h") if self.free_time else np.zeros(0, dtype=object)
         qlo, qhi = (np.tile(b, (N + 1, 1)) for b in self.q_bounds)
         qlo[0] = qhi[0] = self.q0
         fixed = ~np.isnan(self.qT)
@@ -273,8 +294,25 @@ class Problem:
             if np.isfinite(ulo).any() or np.isfinite(uhi).any():
                 simple.append((prog.AddBoundingBoxConstraint(ulo, uhi, U.ravel()), nq + np.arange(N * sm)))
             w = self.weights.reshape(N, sm)
-            for k in range(N):   # one small cost per step: Drake differentiates a cost densely in its variables
-                prog.AddQuadraticCost(np.diag(2.0 * w[k]), np.zeros(sm), U[k], is_convex=True)
+            if not self.free_time:
+                for k in range(N):   # one small cost per step: Drake differentiates a cost densely in its variables
+                    prog.AddQuadraticCost(np.diag(2.0 * w[k]), np.zeros(sm), U[k], is_convex=True)
+            else:   # h sum_i (w_i / h0) u_i^2: bilinear in h and u^2
+                wh = self.weights / self.h
+
+                def effort(x):
+                    if x.dtype != object:
+                        return x[-1] * (wh @ x[:-1] ** 2)
+                    v = ExtractValue(x).ravel()
+                    g = np.r_[2.0 * v[-1] * wh * v[:-1], wh @ v[:-1] ** 2] @ ExtractGradient(x)
+                    return InitializeAutoDiff(np.array([v[-1] * (wh @ v[:-1] ** 2)]), g[None, :])[0, 0]
+
+                prog.AddCost(effort, np.r_[U.ravel(), H])
+        if self.free_time:
+            simple.append((prog.AddBoundingBoxConstraint(self.T_bounds[0] / N, self.T_bounds[1] / N, H),
+                           np.array([tr.num_variables - 1])))
+            if self.time_weight:
+                prog.AddLinearCost(np.array([self.time_weight * N]), 0.0, H)
         if self.v_bounds is not None:
             A = np.hstack([-np.diag(sq), np.diag(sq)]) / self.h
             for k in range(N):
@@ -285,7 +323,7 @@ class Problem:
         for b in self._blocks():
             rows, cols = tr.shape(b)
             eye = np.eye(cols)
-            d = np.r_[np.tile(sq, b.q_end - b.q_begin), np.ones((b.u_end - b.u_begin) * sm)]
+            d = np.r_[np.tile(sq, b.q_end - b.q_begin), np.ones((b.u_end - b.u_begin) * sm + self.free_time)]
 
             def equations(x, b=b, eye=eye, rows=rows, d=d):
                 # a trial point outside the system's domain (e.g. r <= 0) evaluates to NaN: the
@@ -306,7 +344,7 @@ class Problem:
                     J = J @ dx
                 return InitializeAutoDiff(c, J).ravel()
 
-            variables = np.concatenate([Q[b.q_begin:b.q_end].ravel(), U[b.u_begin:b.u_end].ravel()])
+            variables = np.concatenate([Q[b.q_begin:b.q_end].ravel(), U[b.u_begin:b.u_end].ravel(), H])
             binding = prog.AddConstraint(equations, np.zeros(rows), np.zeros(rows), variables,
                                          f"dmoc equations {b.e_begin}..{b.e_end - 1}")
             binding.evaluator().SetGradientSparsityPattern([tuple(map(int, rc)) for rc in tr.sparsity(b)])
@@ -318,6 +356,8 @@ class Problem:
         prog.SetInitialGuess(Q, q_init / sq)
         if sm:
             prog.SetInitialGuess(U, u_init.reshape(N, sm))
+        if self.free_time:
+            prog.SetInitialGuess(H, [self.h])
 
         opts = SolverOptions()
         with tempfile.TemporaryDirectory(prefix="screwkit-dmoc-") as tmp:
@@ -356,44 +396,54 @@ class Problem:
         else:
             status = f"SNOPT info {result.get_solver_details().info}"
             iterations = None
+        h = float(result.GetSolution(H)[0]) if self.free_time else self.h
         # KKT residuals from the solver's multipliers (Drake's sign: grad f = sum of lambda^T grad g
         # over the equations, the bounds and the linear constraints), in the solver's variables y
-        dy = np.r_[np.tile(sq, N + 1), np.ones(N * sm)]          # dx/dy
+        wh = self.weights / self.h                                # effort weights per unit step
+        dy = np.r_[np.tile(sq, N + 1), np.ones(N * sm + self.free_time)]   # dx/dy
         grad = np.zeros(tr.num_variables)
-        grad[nq:] = 2.0 * self.weights * u.ravel()
+        grad[nq:nq + N * sm] = 2.0 * h * wh * u.ravel()
+        if self.free_time:
+            grad[-1] = wh @ u.ravel() ** 2 + self.time_weight * N
         r = dy * grad
         primal = 0.0
         for b, binding in bindings:
-            x = np.concatenate([q[b.q_begin:b.q_end].ravel(), u[b.u_begin:b.u_end].ravel()])
-            c, J = tr.evaluate(b, x, True)
+            c, J = tr.evaluate(b, self._block_x(b, q, u, h), True)
             primal = max(primal, float(np.abs(c).max()))
             cols = np.r_[np.arange(b.q_begin * n, b.q_end * n), nq + np.arange(b.u_begin * sm, b.u_end * sm)]
+            if self.free_time:
+                cols = np.r_[cols, tr.num_variables - 1]
             np.add.at(r, cols, -dy[cols] * (J.T @ np.asarray(result.GetDualSolution(binding), float)))
         for binding, cols in simple:
             A = binding.evaluator().GetDenseA()
             np.add.at(r, cols, -(A.T @ np.asarray(result.GetDualSolution(binding), float)))
-        free = np.r_[(qlo != qhi).ravel(), np.ones(N * sm, bool)]   # a fixed variable's bound multiplier is free
+        free = np.r_[(qlo != qhi).ravel(), np.ones(N * sm + self.free_time, bool)]   # a fixed variable's bound multiplier is free
         scale = max(1.0, float(np.abs(dy * grad).max(initial=0.0)))
         z = np.r_[q.ravel(), u.ravel()]
         lo = np.r_[qlo.ravel(), np.tile(self.u_bounds[0], N * self.samples)]
         hi = np.r_[qhi.ravel(), np.tile(self.u_bounds[1], N * self.samples)]
         if self.v_bounds is not None:
-            v = (np.diff(q, axis=0) / self.h).ravel()
+            v = (np.diff(q, axis=0) / h).ravel()
             vlo, vhi = (np.tile(b, N) for b in self.v_bounds)
             z, lo, hi = np.r_[z, v], np.r_[lo, vlo], np.r_[hi, vhi]
+        if self.free_time:
+            z, lo, hi = np.r_[z, N * h], np.r_[lo, self.T_bounds[0]], np.r_[hi, self.T_bounds[1]]
         kkt = {"primal": primal,                                     # max |c_e| of 2.8, 2.10d, 2.9
                "bounds": float(np.maximum(0.0, np.maximum(lo - z, z - hi)).max(initial=0.0)),
                "dual": float(np.abs(r[free]).max(initial=0.0)) / scale}   # relative stationarity
 
+        vi = self.integrator if not self.free_time else _variational.VariationalIntegrator(
+            self.system, h, self.method, self.force)
         p = np.empty((N + 1, n))
         for k in range(N):
-            pm, pp = self.integrator.legendre(q[k], q[k + 1], u[k] if sm else None)
+            pm, pp = vi.legendre(q[k], q[k + 1], u[k] if sm else None)
             p[k] = pm
         p[N] = pp
         qd = np.array([self.system.velocity(q[k], p[k]) for k in range(N + 1)])
-        t = np.linspace(0.0, self.T, N + 1)
-        u_times = t[:-1, None] + self.h * self.integrator.nodes[None, :]
-        return Solution(t=t, q=q, p=p, qd=qd, u=u, u_times=u_times, cost=float(self.weights @ u.ravel() ** 2),
+        t = np.linspace(0.0, N * h, N + 1)
+        u_times = t[:-1, None] + h * vi.nodes[None, :]
+        cost = h * float(wh @ u.ravel() ** 2) + (self.time_weight * N * h if self.free_time else 0.0)
+        return Solution(t=t, q=q, p=p, qd=qd, u=u, u_times=u_times, cost=cost,
                         success=bool(result.is_success()), status=status, solver=solver, iterations=iterations,
                         evaluations=counter[0], kkt=kkt, solve_time=elapsed)
 

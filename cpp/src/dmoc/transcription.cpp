@@ -1,6 +1,7 @@
 #include "screwkit/dmoc/transcription.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -9,8 +10,9 @@ namespace screwkit::dmoc {
 using variational::Scheme;
 
 Transcription::Transcription(const variational::VariationalIntegrator& integrator, long N,
-                             const Eigen::VectorXd& qd_start, const Eigen::VectorXd& qd_end)
-    : vi_(integrator), N_(N), n_(integrator.dof()), sm_(integrator.samples() * integrator.controls()) {
+                             const Eigen::VectorXd& qd_start, const Eigen::VectorXd& qd_end, bool free_time)
+    : vi_(integrator), N_(N), n_(integrator.dof()), sm_(integrator.samples() * integrator.controls()),
+      free_time_(free_time) {
   if (integrator.scheme() != Scheme::Midpoint && integrator.scheme() != Scheme::Trapezoid)
     throw std::invalid_argument("Transcription: DMOC needs an explicit discrete Lagrangian (midpoint or trapezoid)");
   if (N < 1) throw std::invalid_argument("Transcription: N must be >= 1, got " + std::to_string(N));
@@ -32,9 +34,10 @@ Block Transcription::block(long e_begin, long e_end) const {
   return b;
 }
 
-void Transcription::evaluate(const Block& b, const double* q, const double* u, double* c, double* jac) const {
+void Transcription::evaluate(const Block& b, const double* q, const double* u, double* c, double* jac, double h) const {
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const int n = n_, sm = sm_, R = rows(b), C = cols(b);
+  if (!(h >= 0.0 && std::isfinite(h))) throw std::invalid_argument("Transcription::evaluate: h must be finite and > 0");
   const long q_cols = (b.q_end - b.q_begin) * n;
   Eigen::Map<Eigen::VectorXd> cv(c, R);
   cv.setZero();
@@ -47,21 +50,18 @@ void Transcription::evaluate(const Block& b, const double* q, const double* u, d
   auto add = [&](long e, int col, const auto& M, double sign) {
     if (jac && M.cols()) J.block(row(e), col, n, M.cols()) += sign * M;
   };
-  JointMatrix a0, a1, b0, b1;
-  variational::StepControlMatrix au, bu;
-  JointVector pm, pp;
+  variational::LegendreDerivatives d;
   for (long k = b.u_begin; k < b.u_end; ++k) {  // step k: −p⁻_k into equation k, +p⁺_k into equation k + 1
-    vi_.legendre_jacobians(qk(k), qk(k + 1), sm ? u + (k - b.u_begin) * sm : nullptr, a0, a1, b0, b1, jac ? &au : nullptr,
-                           jac ? &bu : nullptr, &pm, &pp);
+    vi_.legendre_derivatives(qk(k), qk(k + 1), sm ? u + (k - b.u_begin) * sm : nullptr, d, h);
     if (k >= b.e_begin) {
-      cv.segment(row(k), n) -= pm;
-      add(k, q_col(k), a0, -1.0), add(k, q_col(k + 1), a1, -1.0);
-      if (jac) add(k, u_col(k), au, -1.0);
+      cv.segment(row(k), n) -= d.p_minus;
+      add(k, q_col(k), d.dpm_dq0, -1.0), add(k, q_col(k + 1), d.dpm_dq1, -1.0), add(k, u_col(k), d.dpm_du, -1.0);
+      if (free_time_) add(k, C - 1, d.dpm_dh, -1.0);
     }
     if (k + 1 < b.e_end) {
-      cv.segment(row(k + 1), n) += pp;
-      add(k + 1, q_col(k), b0, 1.0), add(k + 1, q_col(k + 1), b1, 1.0);
-      if (jac) add(k + 1, u_col(k), bu, 1.0);
+      cv.segment(row(k + 1), n) += d.p_plus;
+      add(k + 1, q_col(k), d.dpp_dq0, 1.0), add(k + 1, q_col(k + 1), d.dpp_dq1, 1.0), add(k + 1, u_col(k), d.dpp_du, 1.0);
+      if (free_time_) add(k + 1, C - 1, d.dpp_dh, 1.0);
     }
   }
   variational::LagrangianJet jet;
@@ -88,6 +88,7 @@ std::vector<std::pair<int, int>> Transcription::sparsity(const Block& b) const {
         for (int l = 0; l < n_; ++l) nz.emplace_back(r, static_cast<int>((j - b.q_begin) * n_ + l));
       for (long k = std::max(e - 1, 0L); k <= std::min(e, N_ - 1); ++k)
         for (int l = 0; l < sm_; ++l) nz.emplace_back(r, static_cast<int>(q_cols + (k - b.u_begin) * sm_ + l));
+      if (free_time_) nz.emplace_back(r, cols(b) - 1);
     }
   return nz;
 }

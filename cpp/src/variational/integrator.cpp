@@ -268,16 +268,15 @@ void VariationalIntegrator::legendre(const Eigen::Ref<const Eigen::VectorXd>& q0
   p_plus = 0.5 * (J0.Lv + J1.Lv) + 0.5 * h * (J1.Lq + f1);
 }
 
-void VariationalIntegrator::legendre_jacobians(const Eigen::Ref<const Eigen::VectorXd>& q0,
-                                               const Eigen::Ref<const Eigen::VectorXd>& q1, const double* u,
-                                               JointMatrix& dpm_dq0, JointMatrix& dpm_dq1, JointMatrix& dpp_dq0,
-                                               JointMatrix& dpp_dq1, StepControlMatrix* dpm_du, StepControlMatrix* dpp_du,
-                                               JointVector* p_minus, JointVector* p_plus) const {
+void VariationalIntegrator::legendre_derivatives(const Eigen::Ref<const Eigen::VectorXd>& q0,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& q1, const double* u,
+                                                 LegendreDerivatives& d, double step) const {
   const int n = dof(), m = controls();
-  if (s_) throw std::invalid_argument("legendre_jacobians: the Lobatto schemes' discrete Lagrangians are implicit (midpoint, trapezoid)");
-  if (q0.size() != n || q1.size() != n) throw std::invalid_argument("legendre_jacobians: q0 and q1 must have " + std::to_string(n) + " entries");
-  const double h = h_, ih = 1.0 / h;
-  const JointVector a = q0, b = q1, v = (b - a) * ih;
+  if (s_) throw std::invalid_argument("legendre_derivatives: the Lobatto schemes' discrete Lagrangians are implicit (midpoint, trapezoid)");
+  if (q0.size() != n || q1.size() != n) throw std::invalid_argument("legendre_derivatives: q0 and q1 must have " + std::to_string(n) + " entries");
+  if (step < 0.0 || !std::isfinite(step)) throw std::invalid_argument("legendre_derivatives: the step must be finite and > 0");
+  const double h = step > 0.0 ? step : h_, ih = 1.0 / h;
+  const JointVector a = q0, b = q1, v = (b - a) * ih, dv_dh = -ih * v;
   LagrangianJet J0, J1;
   JointVector f0, f1;
   JointMatrix fq0, fv0, fq1, fv1;
@@ -290,22 +289,23 @@ void VariationalIntegrator::legendre_jacobians(const Eigen::Ref<const Eigen::Vec
     }
   };
   if (scheme_ == Scheme::Midpoint) {
-    // p∓ = L_v ∓ (h/2)(L_q + f) at (q̄, v): ∂q̄/∂q0 = ∂q̄/∂q1 = ½, ∂v/∂q0 = −1/h, ∂v/∂q1 = 1/h
+    // p∓ = L_v ∓ (h/2) G, G = L_q + f, at (q̄, v): ∂q̄/∂q0 = ∂q̄/∂q1 = ½, ∂v/∂q0 = −1/h, ∂v/∂q1 = 1/h, ∂v/∂h = −v/h
     const JointVector qm = 0.5 * (a + b);
     L_.eval(qm, v, J0, true);
     forces(qm, u, f0, fq0, fv0, fu0);
     const JointMatrix Lvq = J0.Lqv.transpose();
     const JointMatrix dLv0 = 0.5 * Lvq - ih * J0.Lvv, dLv1 = 0.5 * Lvq + ih * J0.Lvv;
     const JointMatrix dG0 = 0.5 * (J0.Lqq + fq0) - ih * (J0.Lqv + fv0), dG1 = 0.5 * (J0.Lqq + fq0) + ih * (J0.Lqv + fv0);
-    dpm_dq0 = dLv0 - 0.5 * h * dG0, dpm_dq1 = dLv1 - 0.5 * h * dG1;
-    dpp_dq0 = dLv0 + 0.5 * h * dG0, dpp_dq1 = dLv1 + 0.5 * h * dG1;
-    if (dpm_du) *dpm_du = -0.5 * h * fu0;
-    if (dpp_du) *dpp_du = 0.5 * h * fu0;
-    if (p_minus) *p_minus = J0.Lv - 0.5 * h * (J0.Lq + f0);
-    if (p_plus) *p_plus = J0.Lv + 0.5 * h * (J0.Lq + f0);
+    d.dpm_dq0 = dLv0 - 0.5 * h * dG0, d.dpm_dq1 = dLv1 - 0.5 * h * dG1;
+    d.dpp_dq0 = dLv0 + 0.5 * h * dG0, d.dpp_dq1 = dLv1 + 0.5 * h * dG1;
+    d.dpm_du = -0.5 * h * fu0;
+    d.dpp_du = 0.5 * h * fu0;
+    const JointVector G = J0.Lq + f0, dLv_dh = J0.Lvv * dv_dh, dG_dh = (J0.Lqv + fv0) * dv_dh;
+    d.p_minus = J0.Lv - 0.5 * h * G, d.p_plus = J0.Lv + 0.5 * h * G;
+    d.dpm_dh = dLv_dh - 0.5 * G - 0.5 * h * dG_dh, d.dpp_dh = dLv_dh + 0.5 * G + 0.5 * h * dG_dh;
     return;
   }
-  // trapezoid: p⁻ = ½ (L_v(q0) + L_v(q1)) − (h/2)(L_q + f)(q0), p⁺ = ½ (…) + (h/2)(L_q + f)(q1), all at v
+  // trapezoid: p⁻ = ½ (L_v(q0) + L_v(q1)) − (h/2) G0, p⁺ = ½ (…) + (h/2) G1, G_i = (L_q + f)(q_i), all at v
   L_.eval(a, v, J0, true);
   L_.eval(b, v, J1, true);
   forces(a, u, f0, fq0, fv0, fu0);
@@ -314,18 +314,16 @@ void VariationalIntegrator::legendre_jacobians(const Eigen::Ref<const Eigen::Vec
   const JointMatrix dLv_dq1 = 0.5 * (ih * J0.Lvv + J1.Lqv.transpose() + ih * J1.Lvv);
   const JointMatrix dG0_dq0 = J0.Lqq + fq0 - ih * (J0.Lqv + fv0), dG0_dq1 = ih * (J0.Lqv + fv0);
   const JointMatrix dG1_dq0 = -ih * (J1.Lqv + fv1), dG1_dq1 = J1.Lqq + fq1 + ih * (J1.Lqv + fv1);
-  dpm_dq0 = dLv_dq0 - 0.5 * h * dG0_dq0, dpm_dq1 = dLv_dq1 - 0.5 * h * dG0_dq1;
-  dpp_dq0 = dLv_dq0 + 0.5 * h * dG1_dq0, dpp_dq1 = dLv_dq1 + 0.5 * h * dG1_dq1;
-  if (dpm_du) {
-    dpm_du->setZero(n, 2 * m);
-    if (m) dpm_du->leftCols(m) = -0.5 * h * fu0;
-  }
-  if (dpp_du) {
-    dpp_du->setZero(n, 2 * m);
-    if (m) dpp_du->rightCols(m) = 0.5 * h * fu1;
-  }
-  if (p_minus) *p_minus = 0.5 * (J0.Lv + J1.Lv) - 0.5 * h * (J0.Lq + f0);
-  if (p_plus) *p_plus = 0.5 * (J0.Lv + J1.Lv) + 0.5 * h * (J1.Lq + f1);
+  d.dpm_dq0 = dLv_dq0 - 0.5 * h * dG0_dq0, d.dpm_dq1 = dLv_dq1 - 0.5 * h * dG0_dq1;
+  d.dpp_dq0 = dLv_dq0 + 0.5 * h * dG1_dq0, d.dpp_dq1 = dLv_dq1 + 0.5 * h * dG1_dq1;
+  d.dpm_du.setZero(n, 2 * m);
+  d.dpp_du.setZero(n, 2 * m);
+  if (m) d.dpm_du.leftCols(m) = -0.5 * h * fu0, d.dpp_du.rightCols(m) = 0.5 * h * fu1;
+  const JointVector Lv = 0.5 * (J0.Lv + J1.Lv), G0 = J0.Lq + f0, G1 = J1.Lq + f1;
+  const JointVector dLv_dh = 0.5 * (J0.Lvv + J1.Lvv) * dv_dh;
+  d.p_minus = Lv - 0.5 * h * G0, d.p_plus = Lv + 0.5 * h * G1;
+  d.dpm_dh = dLv_dh - 0.5 * G0 - 0.5 * h * (J0.Lqv + fv0) * dv_dh;
+  d.dpp_dh = dLv_dh + 0.5 * G1 + 0.5 * h * (J1.Lqv + fv1) * dv_dh;
 }
 
 long VariationalIntegrator::simulate(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& p0,

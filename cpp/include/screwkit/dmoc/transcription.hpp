@@ -9,7 +9,8 @@
 //   c_e = p⁺_{e−1} − p⁻_e,  p⁻_k = −D₁L_d(q_k, q_{k+1}) − f_k⁻,  p⁺_k = D₂L_d(q_k, q_{k+1}) + f_k⁺,
 // with p⁺_{−1} = D₂L(q_0, q̇⁰) (the initial condition 2.8), p⁻_N = D₂L(q_N, q̇ᵀ) (the final
 // condition 2.9), and the forced discrete Euler–Lagrange equations (2.10d) for e = 1 … N−1.
-// Equation e involves only q_{e−1}, q_e, q_{e+1}, u_{e−1} and u_e.
+// Equation e involves only q_{e−1}, q_e, q_{e+1}, u_{e−1} and u_e (and the step h, when the final
+// time T = N h is free: then h is one more variable, the last column of every block).
 #pragma once
 
 #include <utility>
@@ -26,46 +27,52 @@ struct Block {
   long e_begin = 0, e_end = 0, q_begin = 0, q_end = 0, u_begin = 0, u_end = 0;
 };
 
-/// Problem 2.5 with fixed final time T = N h. Keeps a reference to `integrator` (and through it to
-/// its Lagrangian and force), which must outlive it.
+/// Problem 2.5, with the final time T = N h fixed (h = the integrator's) or free (h a variable).
+/// Keeps a reference to `integrator` (and through it to its Lagrangian and force), which must
+/// outlive it.
 class Transcription {
  public:
-  /// `integrator`: midpoint or trapezoid, with a force; N ≥ 1 steps; the boundary states
-  /// (q⁰, q̇⁰) and (qᵀ, q̇ᵀ) (n each, finite; q⁰ and qᵀ enter as bounds on q_0, q_N, not here).
+  /// `integrator`: midpoint or trapezoid, with a force; N ≥ 1 steps; the boundary velocities q̇⁰,
+  /// q̇ᵀ (n each, finite; q⁰ and qᵀ enter as bounds on q_0, q_N, not here); `free_time`: h is a
+  /// variable (the integrator's h is then only a default).
   Transcription(const variational::VariationalIntegrator& integrator, long N, const Eigen::VectorXd& qd_start,
-                const Eigen::VectorXd& qd_end);
+                const Eigen::VectorXd& qd_end, bool free_time = false);
   int dof() const noexcept { return n_; }
   long steps() const noexcept { return N_; }
   /// Control values per step, s·m.
   int step_controls() const noexcept { return sm_; }
-  long num_variables() const noexcept { return (N_ + 1) * n_ + N_ * sm_; }
+  bool free_time() const noexcept { return free_time_; }
+  long num_variables() const noexcept { return (N_ + 1) * n_ + N_ * sm_ + (free_time_ ? 1 : 0); }
   long num_equations() const noexcept { return (N_ + 1) * n_; }
   const variational::VariationalIntegrator& integrator() const noexcept { return vi_; }
 
   /// The block of equations [e_begin, e_end) (0 ≤ e_begin < e_end ≤ N + 1).
   Block block(long e_begin, long e_end) const;
-  /// Rows ((e_end − e_begin)·n) and columns (its q's · n + its u's · s·m) of a block's Jacobian.
+  /// Rows ((e_end − e_begin)·n) and columns (its q's · n + its u's · s·m, + 1 for h when the time
+  /// is free) of a block's Jacobian.
   static int rows(const Block& b, int n) noexcept { return static_cast<int>((b.e_end - b.e_begin) * n); }
   int rows(const Block& b) const noexcept { return rows(b, n_); }
   int cols(const Block& b) const noexcept {
-    return static_cast<int>((b.q_end - b.q_begin) * n_ + (b.u_end - b.u_begin) * sm_);
+    return static_cast<int>((b.q_end - b.q_begin) * n_ + (b.u_end - b.u_begin) * sm_ + (free_time_ ? 1 : 0));
   }
   /// The residuals c_e of the block (rows) and their Jacobian in the block's variables (rows × cols,
   /// row-major, dense; zero off the sparsity pattern) from those variables' values: q (q_end −
-  /// q_begin rows of n) and u (u_end − u_begin rows of s·m). `jac` may be null. Allocates nothing.
-  void evaluate(const Block& b, const double* q, const double* u, double* c, double* jac) const;
+  /// q_begin rows of n), u (u_end − u_begin rows of s·m) and the step h (0: the integrator's; the
+  /// last column of jac is ∂c/∂h when the time is free). `jac` may be null. Allocates nothing.
+  void evaluate(const Block& b, const double* q, const double* u, double* c, double* jac, double h = 0.0) const;
   /// The structural nonzeros (row, column) of evaluate()'s Jacobian: dense n×n and n×s·m blocks
-  /// on the three-step band.
+  /// on the three-step band (and the h column, full, when the time is free).
   std::vector<std::pair<int, int>> sparsity(const Block& b) const;
   /// Weights w of the control effort ∫ Σ_j R_j u_j² dt ≈ Σ_i w_i u_i² over the stacked controls
-  /// (N·s·m), by the scheme's quadrature (w = h b_l R_j: of the discrete Lagrangian's order 2).
-  /// R: m positive weights (empty: all 1).
+  /// (N·s·m), by the scheme's quadrature (w = h b_l R_j: of the discrete Lagrangian's order 2) at
+  /// the integrator's h (w/h is the same for any h). R: m positive weights (empty: all 1).
   Eigen::VectorXd effort_weights(const Eigen::VectorXd& R = Eigen::VectorXd()) const;
 
  private:
   const variational::VariationalIntegrator& vi_;
   long N_;
   int n_, sm_;
+  bool free_time_;
   JointVector qd0_, qdT_;
 };
 

@@ -53,6 +53,15 @@ class PolarThrust : public Force {
             JointVector& f, JointMatrix* f_q, JointMatrix* f_v, ControlMatrix* f_u) const override;
 };
 
+/// A step's forced discrete Legendre transforms p⁻, p⁺ (eq. 1.10) and their derivatives in the
+/// step's configurations, its control samples (n × s·m, sample-major) and the step length h.
+struct LegendreDerivatives {
+  JointVector p_minus, p_plus;
+  JointMatrix dpm_dq0, dpm_dq1, dpp_dq0, dpp_dq1;
+  StepControlMatrix dpm_du, dpp_du;
+  JointVector dpm_dh, dpp_dh;
+};
+
 /// The discrete Lagrangian and its discrete forces.
 enum class Scheme {
   Midpoint,   ///< L_d = h L((q0 + q1)/2, (q1 − q0)/h); f± = (h/2) f_L at the midpoint (s = 1, c = ½); order 2
@@ -101,13 +110,11 @@ class VariationalIntegrator {
   /// trapezoid (whose L_d are explicit); throws std::invalid_argument for the Lobatto schemes.
   void legendre(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& q1, const double* u,
                 JointVector& p_minus, JointVector& p_plus) const;
-  /// Derivatives of legendre()'s p⁻ and p⁺ with respect to q0, q1 (n×n each) and to the step's
-  /// controls (n × s·m, sample-major; both may be null): the blocks of DMOC's constraint Jacobians.
-  /// p⁻ and p⁺ themselves go to the non-null `p_minus`, `p_plus`. Allocates nothing.
-  void legendre_jacobians(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& q1,
-                          const double* u, JointMatrix& dpm_dq0, JointMatrix& dpm_dq1, JointMatrix& dpp_dq0,
-                          JointMatrix& dpp_dq1, StepControlMatrix* dpm_du, StepControlMatrix* dpp_du,
-                          JointVector* p_minus = nullptr, JointVector* p_plus = nullptr) const;
+  /// legendre()'s p⁻ and p⁺ of the step (q0, q1) with controls u, taken with step `h` (0: the
+  /// integrator's own; DMOC with a free final time varies it), and their derivatives in q0, q1,
+  /// the controls and h: the blocks of DMOC's constraint Jacobians. Allocates nothing.
+  void legendre_derivatives(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& q1,
+                            const double* u, LegendreDerivatives& out, double h = 0.0) const;
   /// N steps from (q0, p0), writing q_k and p_k for k = 0, every, 2·every, … ≤ N (N / every + 1
   /// rows of n each) to Q and P; `controls` holds N·s·m values (step-major; null: zero controls).
   /// Returns the total Newton iterations.
