@@ -53,7 +53,26 @@ def test_jacobian_blocks_match_central_differences_and_the_sparsity(method, syst
         mask[nz[:, 0], nz[:, 1]] = True
         assert len(nz) == mask.sum()                     # no duplicates
         assert not np.any(J[~mask])                      # every non-zero is in the pattern
-        assert np.abs(Jn[~mask]).max(initial=0.0) < 1e-8  # and the pattern is the true structure
+        assert np.abs(Jn[~mask]).max(initial=0.0) < 1e-8  # which the differences confirm
+        # each p- sees only its step's first control sample, each p+ its last: an interior equation
+        # has 2 m control columns (midpoint: one sample of each of two steps; trapezoid: not 4 m)
+        q_cols = (b.q_end - b.q_begin) * n
+        e = max(e0, 1)
+        if e < N and e < e1:
+            row = (e - e0) * n
+            assert (mask[row, q_cols:q_cols + (b.u_end - b.u_begin) * vi.samples * force.controls].sum()
+                    == 2 * force.controls)
+
+
+def test_a_force_free_transcription_is_a_boundary_value_problem():
+    vi = variational.VariationalIntegrator(variational.DoublePendulum(), 0.05, "midpoint")
+    tr = dmoc.Transcription(vi, 5, [0.1, 0.2], [0.0, 0.3])
+    b = tr.block(0, 6)
+    assert tr.step_controls == 0 and tr.shape(b) == (12, 12)
+    x = np.random.default_rng(2).normal(size=12)
+    c, J = tr.evaluate(b, x, True)
+    Jn = np.column_stack([(tr.evaluate(b, x + 1e-6 * e) - tr.evaluate(b, x - 1e-6 * e)) / 2e-6 for e in np.eye(12)])
+    assert np.abs(J - Jn).max() < 1e-7 * np.abs(J).max()
 
 
 @pytest.mark.parametrize("method", ["midpoint", "trapezoid"])
@@ -142,22 +161,30 @@ def _direct_collocation(knots):
     return res.cost, res.variables
 
 
-def test_two_link_agrees_with_direct_collocation_with_fewer_variables():
+def test_two_link_agrees_with_direct_collocation_and_is_as_accurate_per_variable():
     dm = {N: dmoc.two_link(N).solve() for N in (20, 40, 80, 160)}
     assert all(s.success for s in dm.values())
     reference = (4 * dm[160].cost - dm[80].cost) / 3                  # Richardson, order 2
     dc = {K: _direct_collocation(K) for K in (11, 21, 41, 81)}
     assert abs(dc[21][0] - 9.0238) < 1e-4                             # FIELD-NOTES: Drake's own figure
     assert abs(dm[160].cost - dc[81][0]) < 0.01 * dc[81][0]           # within 1% at fine N (it is 0.02%)
-    # error against the reference as a function of the number of decision variables: both of
-    # order 2 in h; DMOC's line lies below DirectCollocation's
-    v_dm = np.array([dmoc.two_link(N).transcription.num_variables for N in (20, 40, 80)], float)
-    e_dm = np.array([abs(dm[N].cost - reference) for N in (20, 40, 80)])
-    v_dc = np.array([dc[K][1] for K in (11, 21, 41, 81)], float)
-    e_dc = np.array([abs(dc[K][0] - reference) for K in (11, 21, 41, 81)])
-    assert abs(slope(v_dm, e_dm) + 2) < 0.15 and abs(slope(v_dc, e_dc) + 2) < 0.2
-    fit = np.polyfit(np.log(v_dc), np.log(e_dc), 1)
-    assert np.all(e_dm < np.exp(np.polyval(fit, np.log(v_dm))))       # less error at equal size
+    # error against the reference as a function of the number of decision variables, both of
+    # order 2 in h. Counted as Drake counts them (prog.num_vars(): DirectCollocation's K - 1 time
+    # steps included, though fixed), DMOC's line lies below DirectCollocation's; counting only the
+    # free variables (DMOC without q_0, q_N; DirectCollocation without its steps and end states)
+    # the two are level: within 25%, DMOC ahead at the finest size
+    Ns, Ks = (20, 40, 80), (11, 21, 41, 81)
+    e_dm = np.array([abs(dm[N].cost - reference) for N in Ns])
+    e_dc = np.array([abs(dc[K][0] - reference) for K in Ks])
+    raw_dm = np.array([dmoc.two_link(N).transcription.num_variables for N in Ns], float)
+    raw_dc = np.array([dc[K][1] for K in Ks], float)
+    free_dm, free_dc = raw_dm - 4, raw_dc - (np.array(Ks) - 1) - 8
+    assert abs(slope(raw_dm, e_dm) + 2) < 0.15 and abs(slope(raw_dc, e_dc) + 2) < 0.2
+    line = np.polyfit(np.log(raw_dc), np.log(e_dc), 1)
+    assert np.all(e_dm < np.exp(np.polyval(line, np.log(raw_dm))))
+    line = np.polyfit(np.log(free_dc), np.log(e_dc), 1)
+    ratio = e_dm / np.exp(np.polyval(line, np.log(free_dm)))
+    assert np.all(ratio < 1.25) and ratio[-1] < 1.0
 
 
 @pytest.fixture(scope="module")
@@ -258,6 +285,14 @@ def test_bad_input_is_refused():
         dmoc.Problem(*args, force=F, free_time=True, time_weight=-1.0)
     with pytest.raises(ValueError, match="free final time"):
         dmoc.Problem(*args, force=F, free_time=True, bounds={"v": (-1, 1)})
+    with pytest.raises(ValueError, match="take more steps"):
+        dmoc.two_link(1)
+    prob = dmoc.Problem(*args, force=F)
+    q, u = prob.initial_guess()
+    with pytest.raises(ValueError, match="initial_guess must be"):
+        prob.solve(initial_guess=(q, u.reshape(1, 10, 1)))
+    with pytest.raises(ValueError, match="finite"):
+        prob.solve(initial_guess=(np.where(q == q[3], np.nan, q), u))
     vi = variational.VariationalIntegrator(L, 0.1, "lobatto3", F)
     with pytest.raises(ValueError, match="midpoint or trapezoid"):
         dmoc.Transcription(vi, 5, [0, 1], [0, 1])

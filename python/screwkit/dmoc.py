@@ -4,16 +4,17 @@ Problem 2.5: minimise the discrete control effort over the configurations q_0 ..
 control samples u_k of a forced variational integrator (midpoint or trapezoid), subject to
 
 * q_0 = q0 and q_N = qT (NaN entries of qT leave those coordinates free),
-* the initial momentum condition (2.8)  D2 L(q0, qd0) + D1 L_d(q_0, q_1) + f_0^- = 0,
+* the initial momentum condition (2.8)  D2 L(q_0, qd0) + D1 L_d(q_0, q_1) + f_0^- = 0,
 * the forced discrete Euler-Lagrange equations (2.10d)  D2 L_d(q_{k-1}, q_k) + D1 L_d(q_k, q_{k+1})
   + f_{k-1}^+ + f_k^- = 0,
-* the final momentum condition (2.9)  -D2 L(qT, qdT) + D2 L_d(q_{N-1}, q_N) + f_{N-1}^+ = 0,
+* the final momentum condition (2.9)  -D2 L(q_N, qdT) + D2 L_d(q_{N-1}, q_N) + f_{N-1}^+ = 0 (at q_N,
+  which is qT where qT is fixed, so that free coordinates of qT are allowed),
 * bounds on q, on u and on the step velocities (q_{k+1} - q_k) / h,
 
 with cost sum_k h sum_l b_l sum_j R_j u_{k,l,j}^2 (the scheme's quadrature of int u^T R u dt,
-second order like L_d). The equations, their values and their analytic Jacobians (dense n x n
-blocks on a three-step band) are evaluated in C++ (``screwkit._core.dmoc.Transcription``), a few
-steps per call; IPOPT or SNOPT (inside Drake) solves the NLP through ``MathematicalProgram`` with
+second order like L_d); optionally a free final time T = N h (h a variable) with a cost
+time_weight * T. The equations, their values and their analytic Jacobians (dense n x n blocks on a
+three-step band) are evaluated in C++ (``screwkit._core.dmoc.Transcription``), a few steps per call; IPOPT or SNOPT (inside Drake) solves the NLP through ``MathematicalProgram`` with
 the band's sparsity pattern. Both use a limited-memory quasi-Newton Hessian (Drake's setting).
 
     prob = dmoc.Problem(system, N, T, q0, qd0, qT, qdT, force=..., bounds={"u": (-50, 50)})
@@ -200,6 +201,10 @@ class Problem:
         lo, hi = self.q_bounds
         if np.any((self.q0 < lo) | (self.q0 > hi)) or np.any((self.qT < lo) | (self.qT > hi)):  # NaN compares False
             raise ValueError("q0 or qT violates the q bounds")
+        unknowns = (self.N - 1) * n + int(np.isnan(self.qT).sum()) + self.N * self.samples * self.m + self.free_time
+        if unknowns < self.transcription.num_equations:
+            raise ValueError(f"N = {self.N} leaves {unknowns} free variables for {self.transcription.num_equations} "
+                             "equations: take more steps")
 
     @property
     def dof(self) -> int:
@@ -229,8 +234,8 @@ class Problem:
     def initial_guess(self):
         """(q, u): q on the quintic from (q0, qd0) to (qT, qdT) with zero boundary accelerations
         (free coordinates of qT: where the mean boundary velocity takes them), and the u that
-        satisfy the linearised equations in least squares along it (exactly when the force is
-        affine in u): a dynamically consistent start."""
+        minimise the equations' residual along it in least squares (the quintic is no trajectory,
+        so some residual stays): a start close to the dynamics."""
         n, N, T = self.dof, self.N, self.T
         qT = np.where(np.isnan(self.qT), self.q0 + 0.5 * T * (self.qd0 + self.qdT), self.qT)
         s = np.linspace(0.0, 1.0, N + 1)[:, None]   # quintic Hermite, zero boundary accelerations
@@ -242,19 +247,38 @@ class Problem:
         tr, sm = self.transcription, self.transcription.step_controls
         if not sm:
             return q, u
-        c, Ju = np.empty(tr.num_equations), np.zeros((tr.num_equations, N * sm))
+        # equation e sees u_{e-1} and u_e: the normal equations of min |c + Ju du| are block
+        # tridiagonal (N blocks of sm x sm), solved by block elimination in O(N sm^3)
+        c = np.empty((N + 1, n))
+        Bm, Bp = np.zeros((N + 1, n, sm)), np.zeros((N + 1, n, sm))   # dc_e/du_{e-1}, dc_e/du_e
         try:
             for b in self._blocks():
-                rows = slice(b.e_begin * n, b.e_end * n)
-                c[rows], J = tr.evaluate(b, self._block_x(b, q, u, self.h), True)
-                Ju[rows, b.u_begin * sm:b.u_end * sm] = J[:, (b.q_end - b.q_begin) * n:][:, :(b.u_end - b.u_begin) * sm]
+                ce, J = tr.evaluate(b, self._block_x(b, q, u, self.h), True)
+                base = (b.q_end - b.q_begin) * n
+                for e in range(b.e_begin, b.e_end):
+                    r = slice((e - b.e_begin) * n, (e - b.e_begin + 1) * n)
+                    c[e] = ce[r]
+                    if e >= 1:
+                        j = base + (e - 1 - b.u_begin) * sm
+                        Bm[e] = J[r, j:j + sm]
+                    if e < N:
+                        j = base + (e - b.u_begin) * sm
+                        Bp[e] = J[r, j:j + sm]
         except ValueError:   # the guess leaves the system's domain
             return q, u
-        # min |c + Ju u|^2, regularised at rounding level
-        A = Ju.T @ Ju
-        A[np.diag_indices_from(A)] += 1e-12 * max(1.0, float(np.abs(A).max()))
-        u = np.linalg.solve(A, -Ju.T @ c).reshape(N, self.samples, self.m)
-        return q, np.clip(u, *self.u_bounds)
+        D = np.einsum("eij,eik->ejk", Bp[:N], Bp[:N]) + np.einsum("eij,eik->ejk", Bm[1:], Bm[1:])
+        off = np.einsum("eij,eik->ejk", Bm[1:N], Bp[1:N])                  # A_{k, k+1}, k = 0 .. N-2
+        rhs = -(np.einsum("eij,ei->ej", Bp[:N], c[:N]) + np.einsum("eij,ei->ej", Bm[1:], c[1:]))
+        D += 1e-12 * max(1.0, float(np.abs(D).max())) * np.eye(sm)          # rounding-level regularisation
+        for k in range(1, N):
+            W = np.linalg.solve(D[k - 1], off[k - 1]).T                      # A_{k-1,k}^T D_{k-1}^-1
+            D[k] -= W @ off[k - 1]
+            rhs[k] -= W @ rhs[k - 1]
+        x = np.empty((N, sm))
+        x[N - 1] = np.linalg.solve(D[N - 1], rhs[N - 1])
+        for k in range(N - 2, -1, -1):
+            x[k] = np.linalg.solve(D[k], rhs[k] - off[k] @ x[k + 1])
+        return q, np.clip(x.reshape(N, self.samples, self.m), *self.u_bounds)
 
     def residuals(self, q, u, h=None) -> np.ndarray:
         """The equations c_e (2.8, 2.10d, 2.9) at (q, u) (and the step h, default T / N), ((N + 1), n)."""
@@ -351,8 +375,13 @@ class Problem:
             bindings.append((b, binding))
         q_init, u_init = self.initial_guess() if initial_guess is None else initial_guess
         q_init, u_init = np.asarray(q_init, float), np.asarray(u_init, float)
-        if q_init.shape != (N + 1, n) or u_init.size != N * sm:
-            raise ValueError(f"initial_guess must be (q ({N + 1}, {n}), u ({N}, {self.samples}, {self.m}))")
+        if u_init.shape == (N, sm) and self.samples == 1:
+            u_init = u_init.reshape(N, 1, self.m)
+        if q_init.shape != (N + 1, n) or u_init.shape != (N, self.samples, self.m):
+            raise ValueError(f"initial_guess must be (q ({N + 1}, {n}), u ({N}, {self.samples}, {self.m})), "
+                             f"got {q_init.shape} and {u_init.shape}")
+        if not (np.all(np.isfinite(q_init)) and np.all(np.isfinite(u_init))):
+            raise ValueError("initial_guess must be finite")
         prog.SetInitialGuess(Q, q_init / sq)
         if sm:
             prog.SetInitialGuess(U, u_init.reshape(N, sm))
@@ -397,49 +426,60 @@ class Problem:
             status = f"SNOPT info {result.get_solver_details().info}"
             iterations = None
         h = float(result.GetSolution(H)[0]) if self.free_time else self.h
-        # KKT residuals from the solver's multipliers (Drake's sign: grad f = sum of lambda^T grad g
-        # over the equations, the bounds and the linear constraints), in the solver's variables y
-        wh = self.weights / self.h                                # effort weights per unit step
-        dy = np.r_[np.tile(sq, N + 1), np.ones(N * sm + self.free_time)]   # dx/dy
-        grad = np.zeros(tr.num_variables)
-        grad[nq:nq + N * sm] = 2.0 * h * wh * u.ravel()
-        if self.free_time:
-            grad[-1] = wh @ u.ravel() ** 2 + self.time_weight * N
-        r = dy * grad
-        primal = 0.0
-        for b, binding in bindings:
-            c, J = tr.evaluate(b, self._block_x(b, q, u, h), True)
-            primal = max(primal, float(np.abs(c).max()))
-            cols = np.r_[np.arange(b.q_begin * n, b.q_end * n), nq + np.arange(b.u_begin * sm, b.u_end * sm)]
-            if self.free_time:
-                cols = np.r_[cols, tr.num_variables - 1]
-            np.add.at(r, cols, -dy[cols] * (J.T @ np.asarray(result.GetDualSolution(binding), float)))
-        for binding, cols in simple:
-            A = binding.evaluator().GetDenseA()
-            np.add.at(r, cols, -(A.T @ np.asarray(result.GetDualSolution(binding), float)))
-        free = np.r_[(qlo != qhi).ravel(), np.ones(N * sm + self.free_time, bool)]   # a fixed variable's bound multiplier is free
-        scale = max(1.0, float(np.abs(dy * grad).max(initial=0.0)))
-        z = np.r_[q.ravel(), u.ravel()]
-        lo = np.r_[qlo.ravel(), np.tile(self.u_bounds[0], N * self.samples)]
-        hi = np.r_[qhi.ravel(), np.tile(self.u_bounds[1], N * self.samples)]
-        if self.v_bounds is not None:
-            v = (np.diff(q, axis=0) / h).ravel()
-            vlo, vhi = (np.tile(b, N) for b in self.v_bounds)
-            z, lo, hi = np.r_[z, v], np.r_[lo, vlo], np.r_[hi, vhi]
-        if self.free_time:
-            z, lo, hi = np.r_[z, N * h], np.r_[lo, self.T_bounds[0]], np.r_[hi, self.T_bounds[1]]
-        kkt = {"primal": primal,                                     # max |c_e| of 2.8, 2.10d, 2.9
-               "bounds": float(np.maximum(0.0, np.maximum(lo - z, z - hi)).max(initial=0.0)),
-               "dual": float(np.abs(r[free]).max(initial=0.0)) / scale}   # relative stationarity
+        wh = self.weights / self.h                                    # effort weights per unit step
 
+        def kkt_report():
+            # KKT residuals from the solver's multipliers (Drake's sign: grad f = sum of lambda^T grad g
+            # over the equations, the bounds and the linear constraints), in the solver's variables y
+            dy = np.r_[np.tile(sq, N + 1), np.ones(N * sm + self.free_time)]   # dx/dy
+            grad = np.zeros(tr.num_variables)
+            grad[nq:nq + N * sm] = 2.0 * h * wh * u.ravel()
+            if self.free_time:
+                grad[-1] = wh @ u.ravel() ** 2 + self.time_weight * N
+            r = dy * grad
+            primal = 0.0
+            for b, binding in bindings:
+                c, J = tr.evaluate(b, self._block_x(b, q, u, h), True)
+                primal = max(primal, float(np.abs(c).max()))
+                cols = np.r_[np.arange(b.q_begin * n, b.q_end * n), nq + np.arange(b.u_begin * sm, b.u_end * sm)]
+                if self.free_time:
+                    cols = np.r_[cols, tr.num_variables - 1]
+                np.add.at(r, cols, -dy[cols] * (J.T @ np.asarray(result.GetDualSolution(binding), float)))
+            for binding, cols in simple:
+                A = binding.evaluator().GetDenseA()
+                np.add.at(r, cols, -(A.T @ np.asarray(result.GetDualSolution(binding), float)))
+            # a fixed variable's bound multiplier is free: no stationarity condition there
+            free = np.r_[(qlo != qhi).ravel(), np.ones(N * sm + self.free_time, bool)]
+            scale = max(1.0, float(np.abs(dy * grad).max(initial=0.0)))
+            z = np.r_[q.ravel(), u.ravel()]
+            lo = np.r_[qlo.ravel(), np.tile(self.u_bounds[0], N * self.samples)]
+            hi = np.r_[qhi.ravel(), np.tile(self.u_bounds[1], N * self.samples)]
+            if self.v_bounds is not None:
+                v = (np.diff(q, axis=0) / h).ravel()
+                vlo, vhi = (np.tile(b, N) for b in self.v_bounds)
+                z, lo, hi = np.r_[z, v], np.r_[lo, vlo], np.r_[hi, vhi]
+            if self.free_time:
+                z, lo, hi = np.r_[z, N * h], np.r_[lo, self.T_bounds[0]], np.r_[hi, self.T_bounds[1]]
+            kkt = {"primal": primal,                                     # max |c_e| of 2.8, 2.10d, 2.9
+                   "bounds": float(np.maximum(0.0, np.maximum(lo - z, z - hi)).max(initial=0.0)),
+                   "dual": float(np.abs(r[free]).max(initial=0.0)) / scale}   # relative stationarity
+            return kkt
+
+        nan = float("nan")
+        try:   # a failed solve may end outside the system's domain: report NaN, keep the status
+            kkt = kkt_report()
+        except ValueError:
+            kkt = {"primal": nan, "bounds": nan, "dual": nan}
         vi = self.integrator if not self.free_time else _variational.VariationalIntegrator(
             self.system, h, self.method, self.force)
-        p = np.empty((N + 1, n))
-        for k in range(N):
-            pm, pp = vi.legendre(q[k], q[k + 1], u[k] if sm else None)
-            p[k] = pm
-        p[N] = pp
-        qd = np.array([self.system.velocity(q[k], p[k]) for k in range(N + 1)])
+        p, qd = np.full((N + 1, n), nan), np.full((N + 1, n), nan)
+        try:
+            for k in range(N):
+                p[k], pp = vi.legendre(q[k], q[k + 1], u[k] if sm else None)
+            p[N] = pp
+            qd = np.array([self.system.velocity(q[k], p[k]) for k in range(N + 1)])
+        except ValueError:
+            pass
         t = np.linspace(0.0, N * h, N + 1)
         u_times = t[:-1, None] + h * vi.nodes[None, :]
         cost = h * float(wh @ u.ravel() ** 2) + (self.time_weight * N * h if self.free_time else 0.0)

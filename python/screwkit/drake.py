@@ -652,6 +652,10 @@ def direct_collocation(
     n = chain.dof
     if knots < 2:
         raise ValueError(f"knots must be >= 2, got {knots}")
+    if not (np.isfinite(T) and T > 0):
+        raise ValueError(f"T must be finite and > 0, got {T!r}")
+    if solver not in ("snopt", "ipopt"):
+        raise ValueError(f"solver must be 'snopt' or 'ipopt', got {solver!r}")
     boundary = [np.asarray(x, dtype=float) for x in (q0, qd0, qT, qdT)]
     if any(x.shape != (n,) or not np.all(np.isfinite(x)) for x in boundary):
         raise ValueError(f"q0, qd0, qT and qdT must be finite ({n},) arrays")

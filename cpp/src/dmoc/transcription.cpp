@@ -34,7 +34,14 @@ Block Transcription::block(long e_begin, long e_end) const {
   return b;
 }
 
+void Transcription::check(const Block& b) const {
+  const Block ok = block(b.e_begin, b.e_end);
+  if (ok.q_begin != b.q_begin || ok.q_end != b.q_end || ok.u_begin != b.u_begin || ok.u_end != b.u_end)
+    throw std::invalid_argument("Transcription: the block's variable ranges are not those of block(e_begin, e_end)");
+}
+
 void Transcription::evaluate(const Block& b, const double* q, const double* u, double* c, double* jac, double h) const {
+  check(b);
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const int n = n_, sm = sm_, R = rows(b), C = cols(b);
   if (!(h >= 0.0 && std::isfinite(h))) throw std::invalid_argument("Transcription::evaluate: h must be finite and > 0");
@@ -78,16 +85,23 @@ void Transcription::evaluate(const Block& b, const double* q, const double* u, d
 }
 
 std::vector<std::pair<int, int>> Transcription::sparsity(const Block& b) const {
+  check(b);
   const long q_cols = (b.q_end - b.q_begin) * n_;
+  // p⁻_k sees the step's first control sample, p⁺_k its last (midpoint: the one sample; trapezoid:
+  // u(t_k) and u(t_{k+1})): equation e = p⁺_{e−1} − p⁻_e sees sample s−1 of u_{e−1} and sample 0 of u_e
+  const int m = vi_.controls(), s = vi_.samples();
   std::vector<std::pair<int, int>> nz;
-  nz.reserve(static_cast<std::size_t>(rows(b)) * (3 * n_ + 2 * sm_));
+  nz.reserve(static_cast<std::size_t>(rows(b)) * (3 * n_ + 2 * m + 1));
   for (long e = b.e_begin; e < b.e_end; ++e)
     for (int i = 0; i < n_; ++i) {
       const int r = static_cast<int>((e - b.e_begin) * n_ + i);
       for (long j = std::max(e - 1, 0L); j <= std::min(e + 1, N_); ++j)
         for (int l = 0; l < n_; ++l) nz.emplace_back(r, static_cast<int>((j - b.q_begin) * n_ + l));
-      for (long k = std::max(e - 1, 0L); k <= std::min(e, N_ - 1); ++k)
-        for (int l = 0; l < sm_; ++l) nz.emplace_back(r, static_cast<int>(q_cols + (k - b.u_begin) * sm_ + l));
+      auto samples = [&](long k, int sample) {
+        for (int l = 0; l < m; ++l) nz.emplace_back(r, static_cast<int>(q_cols + (k - b.u_begin) * sm_ + sample * m + l));
+      };
+      if (e >= 1) samples(e - 1, s - 1);
+      if (e <= N_ - 1) samples(e, 0);
       if (free_time_) nz.emplace_back(r, cols(b) - 1);
     }
   return nz;

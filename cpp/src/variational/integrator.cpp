@@ -245,27 +245,9 @@ int VariationalIntegrator::step_prk(const Eigen::Ref<const Eigen::VectorXd>& q0,
 
 void VariationalIntegrator::legendre(const Eigen::Ref<const Eigen::VectorXd>& q0, const Eigen::Ref<const Eigen::VectorXd>& q1,
                                      const double* u, JointVector& p_minus, JointVector& p_plus) const {
-  const int n = dof(), m = controls();
-  if (s_) throw std::invalid_argument("legendre: the Lobatto schemes' discrete Lagrangians are implicit (midpoint, trapezoid)");
-  if (q0.size() != n || q1.size() != n) throw std::invalid_argument("legendre: q0 and q1 must have " + std::to_string(n) + " entries");
-  const double h = h_;
-  const JointVector a = q0, b = q1, v = (b - a) / h;
-  LagrangianJet J0, J1;
-  JointVector f0, f1;
-  if (scheme_ == Scheme::Midpoint) {  // D₁L_d = (h/2) L_q − L_v, D₂L_d = (h/2) L_q + L_v at the midpoint; f± = (h/2) f
-    const JointVector qm = 0.5 * (a + b);
-    L_.eval(qm, v, J0, false);
-    force(qm, v, u, f0, nullptr, nullptr);
-    p_minus = J0.Lv - 0.5 * h * (J0.Lq + f0);
-    p_plus = J0.Lv + 0.5 * h * (J0.Lq + f0);
-    return;
-  }
-  L_.eval(a, v, J0, false);  // D₁L_d = (h/2) L_q(q0) − ½ (L_v(q0) + L_v(q1)), D₂L_d = (h/2) L_q(q1) + ½ (…)
-  L_.eval(b, v, J1, false);
-  force(a, v, u, f0, nullptr, nullptr);
-  force(b, v, u ? u + m : nullptr, f1, nullptr, nullptr);
-  p_minus = 0.5 * (J0.Lv + J1.Lv) - 0.5 * h * (J0.Lq + f0);
-  p_plus = 0.5 * (J0.Lv + J1.Lv) + 0.5 * h * (J1.Lq + f1);
+  LegendreDerivatives d;
+  legendre_derivatives(q0, q1, u, d);
+  p_minus = d.p_minus, p_plus = d.p_plus;
 }
 
 void VariationalIntegrator::legendre_derivatives(const Eigen::Ref<const Eigen::VectorXd>& q0,

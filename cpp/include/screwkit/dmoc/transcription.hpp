@@ -32,7 +32,7 @@ struct Block {
 /// outlive it.
 class Transcription {
  public:
-  /// `integrator`: midpoint or trapezoid, with a force; N ≥ 1 steps; the boundary velocities q̇⁰,
+  /// `integrator`: midpoint or trapezoid, with or without a force; N ≥ 1 steps; the boundary velocities q̇⁰,
   /// q̇ᵀ (n each, finite; q⁰ and qᵀ enter as bounds on q_0, q_N, not here); `free_time`: h is a
   /// variable (the integrator's h is then only a default).
   Transcription(const variational::VariationalIntegrator& integrator, long N, const Eigen::VectorXd& qd_start,
@@ -46,7 +46,8 @@ class Transcription {
   long num_equations() const noexcept { return (N_ + 1) * n_; }
   const variational::VariationalIntegrator& integrator() const noexcept { return vi_; }
 
-  /// The block of equations [e_begin, e_end) (0 ≤ e_begin < e_end ≤ N + 1).
+  /// The block of equations [e_begin, e_end) (0 ≤ e_begin < e_end ≤ N + 1); evaluate() and
+  /// sparsity() take only blocks made here (they check).
   Block block(long e_begin, long e_end) const;
   /// Rows ((e_end − e_begin)·n) and columns (its q's · n + its u's · s·m, + 1 for h when the time
   /// is free) of a block's Jacobian.
@@ -60,8 +61,10 @@ class Transcription {
   /// q_begin rows of n), u (u_end − u_begin rows of s·m) and the step h (0: the integrator's; the
   /// last column of jac is ∂c/∂h when the time is free). `jac` may be null. Allocates nothing.
   void evaluate(const Block& b, const double* q, const double* u, double* c, double* jac, double h = 0.0) const;
-  /// The structural nonzeros (row, column) of evaluate()'s Jacobian: dense n×n and n×s·m blocks
-  /// on the three-step band (and the h column, full, when the time is free).
+  /// Where evaluate()'s Jacobian may be non-zero (row, column): dense n×n blocks on the three-step
+  /// band, dense n×m blocks for the control samples each p± sees (midpoint: the step's one sample;
+  /// trapezoid: p⁻ the first, p⁺ the last), and the h column when the time is free. A superset of
+  /// the non-zeros: a force's own zeros (joint torques: ∂f/∂u = I) are not known here.
   std::vector<std::pair<int, int>> sparsity(const Block& b) const;
   /// Weights w of the control effort ∫ Σ_j R_j u_j² dt ≈ Σ_i w_i u_i² over the stacked controls
   /// (N·s·m), by the scheme's quadrature (w = h b_l R_j: of the discrete Lagrangian's order 2) at
@@ -69,6 +72,7 @@ class Transcription {
   Eigen::VectorXd effort_weights(const Eigen::VectorXd& R = Eigen::VectorXd()) const;
 
  private:
+  void check(const Block& b) const;
   const variational::VariationalIntegrator& vi_;
   long N_;
   int n_, sm_;

@@ -94,8 +94,6 @@ class VariationalIntegrator {
   /// The quadrature weights b_l of those nodes (Σ b_l = 1): ∫₀ʰ g dt ≈ h Σ b_l g(c_l h), of the scheme's order.
   const std::vector<double>& weights() const noexcept { return weights_; }
   const Lagrangian& lagrangian() const noexcept { return L_; }
-  /// The control force (null without one).
-  const Force* control_force() const noexcept { return force_; }
   /// Controls per sample (the force's m; 0 without a force).
   int controls() const noexcept { return force_ ? force_->controls() : 0; }
 
