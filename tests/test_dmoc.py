@@ -64,6 +64,60 @@ def test_jacobian_blocks_match_central_differences_and_the_sparsity(method, syst
                     == 2 * force.controls)
 
 
+@pytest.mark.parametrize("name, kw", [("orbit_transfer", {}), ("two_link", {"method": "trapezoid"}),
+                                      ("puma560_point_to_point", {}), ("two_link", {"free": True})])
+def test_lagrangian_hessian_matches_differences_of_the_jacobian(name, kw):
+    """The step blocks of the Hessian of lam^T c, assembled, equal central differences of J^T lam."""
+    if kw.get("free"):
+        p = dmoc.Problem(dmoc.two_link_chain(), 6, 1.0, np.zeros(2), np.zeros(2), [0.5, -0.5], np.zeros(2),
+                         gravity=dmoc.TWO_LINK_GRAVITY, free_time=True)
+    else:
+        p = getattr(dmoc, name)(6, **kw)
+    tr, N, n, sm = p.transcription, p.N, p.dof, p.transcription.step_controls
+    rng = np.random.default_rng(1)
+    q, u = p.initial_guess()
+    q, u, lam = q + 0.01 * rng.normal(size=q.shape), u + rng.normal(size=u.shape), rng.normal(size=(N + 1, n))
+    h = 0.2 if p.free_time else 0.0
+    blocks = tr.lagrangian_hessian(q, u.reshape(N, sm), h, lam)
+    nv, d = tr.num_variables, tr.step_variables
+    assert blocks.shape == (N, d, d) and np.allclose(blocks, blocks.transpose(0, 2, 1), rtol=0, atol=1e-12)
+    H = np.zeros((nv, nv))
+    for k in range(N):
+        idx = np.r_[np.arange(k * n, (k + 2) * n), (N + 1) * n + np.arange(k * sm, (k + 1) * sm),
+                    np.full(int(p.free_time), nv - 1)].astype(int)
+        H[np.ix_(idx, idx)] += blocks[k]
+    b = tr.block(0, N + 1)
+    x = np.r_[q.ravel(), u.ravel(), [h] * p.free_time]
+    grad = lambda x: tr.evaluate(b, x, True)[1].T @ lam.ravel()   # noqa: E731
+    Hn = np.column_stack([(grad(x + 1e-6 * e) - grad(x - 1e-6 * e)) / 2e-6 for e in np.eye(nv)])
+    assert np.abs(H - Hn).max() < 1e-7 * max(1.0, np.abs(Hn).max())
+
+
+@pytest.mark.parametrize("name", ["orbit_transfer", "two_link", "puma560_point_to_point"])
+def test_newton_with_the_exact_hessian_finds_ipopts_optimum(name, orbit_solutions, puma_solutions):
+    """screwkit's interior-point Newton method (exact Lagrangian Hessian) reaches the optimum
+    IPOPT's quasi-Newton finds, in a few dozen iterations, bounds and all."""
+    N = 100
+    prob = getattr(dmoc, name)(N)
+    ref = {"orbit_transfer": orbit_solutions[N], "puma560_point_to_point": puma_solutions[N][1]}.get(name)
+    if ref is None:
+        ref = prob.solve()
+    sol = prob.solve("newton")
+    assert sol.success and sol.solver == "newton" and sol.iterations <= 40
+    assert sol.kkt["primal"] < 1e-9 and sol.kkt["dual"] < 1e-8 and sol.kkt["bounds"] == 0.0
+    assert abs(sol.cost - ref.cost) < 1e-7 * ref.cost
+    assert np.abs(sol.q - ref.q).max() < 1e-4 * max(1.0, np.abs(ref.q).max())
+
+
+def test_newton_free_final_time_agrees_with_ipopt():
+    prob = dmoc.Problem(dmoc.two_link_chain(), 50, 1.0, np.zeros(2), np.zeros(2), [0.5, -0.5], np.zeros(2),
+                        gravity=dmoc.TWO_LINK_GRAVITY, free_time=True, time_weight=2.0, T_bounds=(0.3, 3.0))
+    a, b = prob.solve(), prob.solve("newton")
+    assert a.success and b.success
+    assert abs(a.t[-1] - b.t[-1]) < 1e-4 and abs(a.cost - b.cost) < 1e-8 * a.cost   # IPOPT: "acceptable" 1e-6
+    assert b.kkt["dual"] < 1e-10
+
+
 def test_a_force_free_transcription_is_a_boundary_value_problem():
     vi = variational.VariationalIntegrator(variational.DoublePendulum(), 0.05, "midpoint")
     tr = dmoc.Transcription(vi, 5, [0.1, 0.2], [0.0, 0.3])
@@ -247,6 +301,8 @@ def test_velocity_bounds_bind_and_cost_more():
                         gravity=dmoc.TWO_LINK_GRAVITY, bounds={"v": (-vmax, vmax)})
     sol = prob.solve()
     assert sol.success and sol.kkt["primal"] < 1e-10 and sol.kkt["dual"] < 1e-6 and sol.kkt["bounds"] < 1e-7
+    with pytest.raises(ValueError, match="no velocity bounds"):
+        prob.solve("newton")
     v = np.abs(np.diff(sol.q, axis=0)).max() / sol.t[1]
     assert v <= vmax * (1 + 1e-7) and v >= vmax * (1 - 1e-6)
     assert sol.cost > free.cost * (1 + 1e-3)
@@ -277,6 +333,8 @@ def test_bad_input_is_refused():
         dmoc.Problem("kepler", *args[1:], force=F)
     with pytest.raises(ValueError, match="solver"):
         dmoc.Problem(*args, force=F).solve("cplex")
+    with pytest.raises(ValueError, match="options"):
+        dmoc.Problem(*args, force=F).solve("newton", options={"tol": 1})
     with pytest.raises(ValueError, match="free_time"):
         dmoc.Problem(*args, force=F, time_weight=1.0)
     with pytest.raises(ValueError, match="T_bounds"):

@@ -58,6 +58,24 @@ D2 L(q_N, qdT) (2.9) and the forced discrete Euler-Lagrange equations (2.10d) be
         for (std::size_t i = 0; i < nz.size(); ++i) o(i, 0) = nz[i].first, o(i, 1) = nz[i].second;
         return out;
       }, arg("block"), "The structural nonzeros (row, column) of the block's Jacobian, (k, 2).")
+      .def_property_readonly("step_variables", &Transcription::step_variables)
+      .def("lagrangian_hessian", [](const Transcription& t, const py::handle& q, const py::handle& u, double h,
+                                    const py::handle& lam) {
+        const long N = t.steps();
+        const Array qs = checked(q, "q", {N + 1, t.dof()}), ls = checked(lam, "lam", {N + 1, t.dof()});
+        const Array us = t.step_controls() ? checked(u, "u", {N, t.step_controls()}) : Array();
+        if (!(h >= 0.0)) throw py::value_error("h must be >= 0 (0: the integrator's step)");
+        const int d = t.step_variables();
+        py::array_t<double> out = new_array<double>({N, d, d});
+        double* o = out.mutable_data();
+        {
+          py::gil_scoped_release release;
+          t.lagrangian_hessian(qs.data(), t.step_controls() ? us.data() : nullptr, h, ls.data(), o);
+        }
+        return out;
+      }, arg("q"), arg("u"), arg("h"), arg("lam"),
+         "Hessian of lam . c as N step blocks (N, d, d) in x_k = (q_k, q_{k+1}, u_k[, h]) (central differences of the\n"
+         "analytic gradients); q (N+1, n), u (N, samples * controls), lam (N+1, n), h: the step (0: the integrator's).")
       .def("effort_weights", [](const Transcription& t, const py::handle& R) {
         return t.effort_weights(R.is_none() ? Eigen::VectorXd() : as_vector(R, "R", t.integrator().controls()));
       }, arg("R") = py::none(),

@@ -280,6 +280,118 @@ class Problem:
             x[k] = np.linalg.solve(D[k], rhs[k] - off[k] @ x[k + 1])
         return q, np.clip(x.reshape(N, self.samples, self.m), *self.u_bounds)
 
+    def _guess(self, initial_guess):
+        """The checked initial guess (q (N+1, n), u (N, samples, m)), default initial_guess()."""
+        N, n = self.N, self.dof
+        q_init, u_init = self.initial_guess() if initial_guess is None else initial_guess
+        q_init, u_init = np.asarray(q_init, float), np.asarray(u_init, float)
+        if u_init.shape == (N, self.samples * self.m) and self.samples == 1:
+            u_init = u_init.reshape(N, 1, self.m)
+        if q_init.shape != (N + 1, n) or u_init.shape != (N, self.samples, self.m):
+            raise ValueError(f"initial_guess must be (q ({N + 1}, {n}), u ({N}, {self.samples}, {self.m})), "
+                             f"got {q_init.shape} and {u_init.shape}")
+        if not (np.all(np.isfinite(q_init)) and np.all(np.isfinite(u_init))):
+            raise ValueError("initial_guess must be finite")
+        return q_init, u_init
+
+    def _solution(self, q, u, h, success, status, solver, iterations, evaluations, kkt, elapsed) -> Solution:
+        """The Solution of an optimum (q, u, h): momenta, velocities, times, cost."""
+        N, n, sm = self.N, self.dof, self.transcription.step_controls
+        vi = self.integrator if not self.free_time else _variational.VariationalIntegrator(
+            self.system, h, self.method, self.force)
+        p, qd = np.full((N + 1, n), np.nan), np.full((N + 1, n), np.nan)
+        try:   # a failed solve may end outside the system's domain: NaN there
+            for k in range(N):
+                p[k], pp = vi.legendre(q[k], q[k + 1], u[k] if sm else None)
+            p[N] = pp
+            qd = np.array([self.system.velocity(q[k], p[k]) for k in range(N + 1)])
+        except ValueError:
+            pass
+        t = np.linspace(0.0, N * h, N + 1)
+        u_times = t[:-1, None] + h * vi.nodes[None, :]
+        wh = self.weights / self.h
+        cost = h * float(wh @ u.ravel() ** 2) + (self.time_weight * N * h if self.free_time else 0.0)
+        return Solution(t=t, q=q, p=p, qd=qd, u=u, u_times=u_times, cost=cost, success=success, status=status,
+                        solver=solver, iterations=iterations, evaluations=evaluations, kkt=kkt, solve_time=elapsed)
+
+    def _solve_newton(self, initial_guess, tol, max_iterations, verbose) -> Solution:
+        """Problem 2.5 by the interior-point Newton method (screwkit._interior_point) with the
+        exact Hessian: the effort's, and that of lam^T c from Transcription.lagrangian_hessian."""
+        import scipy.sparse as sp
+
+        from . import _interior_point
+
+        if self.v_bounds is not None:
+            raise ValueError("solver='newton' takes bounds on q, u and T only (no velocity bounds)")
+        tr, N, n, sm = self.transcription, self.N, self.dof, self.transcription.step_controls
+        nq, nv, ft = (N + 1) * n, tr.num_variables, self.free_time
+        q_init, u_init = self._guess(initial_guess)
+        z0 = np.r_[q_init.ravel(), u_init.ravel(), [self.h] if ft else []]
+        lo, hi = np.full(nv, -np.inf), np.full(nv, np.inf)
+        lo[:nq], hi[:nq] = np.tile(self.q_bounds[0], N + 1), np.tile(self.q_bounds[1], N + 1)
+        lo[nq:nq + N * sm], hi[nq:nq + N * sm] = (np.tile(b, N * self.samples) for b in self.u_bounds)
+        if ft:
+            lo[-1], hi[-1] = self.T_bounds[0] / N, self.T_bounds[1] / N
+        fixed = np.zeros(nv, bool)
+        fixed[:n] = True
+        fixed[N * n:nq] = ~np.isnan(self.qT)
+        z0[:n], z0[N * n:nq] = self.q0, np.where(np.isnan(self.qT), z0[N * n:nq], self.qT)
+        free = ~fixed
+        block = tr.block(0, N + 1)
+        wh = self.weights / self.h
+        iu = slice(nq, nq + N * sm)
+        # the rows and columns of each step's Hessian block in z: q_k, q_{k+1}, u_k (, h)
+        steps = np.arange(N)[:, None]
+        idx = np.hstack([steps * n + np.arange(2 * n), nq + steps * sm + np.arange(sm),
+                         np.full((N, 1), nv - 1) if ft else np.zeros((N, 0), int)])
+        counter = [0]
+
+        def full(x):
+            z = z0.copy()
+            z[free] = x
+            return z
+
+        def evaluate(x):
+            z = full(x)
+            h = z[-1] if ft else self.h
+            c, J = tr.evaluate(block, z, True)
+            J = sp.csc_matrix(J)
+            counter[0] += 1
+            f = h * float(wh @ z[iu] ** 2) + (self.time_weight * N * h if ft else 0.0)
+            g = np.zeros(nv)
+            g[iu] = 2.0 * h * wh * z[iu]
+            if ft:
+                g[-1] = wh @ z[iu] ** 2 + self.time_weight * N
+            return f, g[free], c, J[:, free]
+
+        d = tr.step_variables
+        rows, cols = np.broadcast_to(idx[:, :, None], (N, d, d)).ravel(), np.broadcast_to(idx[:, None, :], (N, d, d)).ravel()
+        iuu = np.arange(nq, nq + N * sm)
+
+        def hessian(x, lam):
+            z = full(x)
+            h = z[-1] if ft else self.h
+            blocks = tr.lagrangian_hessian(z[:nq].reshape(N + 1, n), z[iu].reshape(N, sm), h if ft else 0.0,
+                                           lam.reshape(N + 1, n))
+            r, c, v = [rows, iuu], [cols, iuu], [-blocks.ravel(), 2.0 * h * wh]
+            if ft:
+                r += [iuu, np.full(N * sm, nv - 1)]
+                c += [np.full(N * sm, nv - 1), iuu]
+                v += [2.0 * wh * z[iu]] * 2
+            W = sp.coo_matrix((np.concatenate(v), (np.concatenate(r), np.concatenate(c))), shape=(nv, nv)).tocsc()
+            return W[free][:, free]
+
+        start = time.perf_counter()
+        res = _interior_point.solve(evaluate, hessian, z0[free], lo[free], hi[free], tol=tol,
+                                    max_iterations=min(max_iterations, 500), verbose=verbose)
+        elapsed = time.perf_counter() - start
+        z = full(res.x)
+        h = z[-1] if ft else self.h
+        q, u = z[:nq].reshape(N + 1, n), z[iu].reshape(N, self.samples, self.m)
+        bounds = float(np.maximum(0.0, np.maximum(lo - z, z - hi)).max(initial=0.0))
+        kkt = {"primal": res.primal, "bounds": bounds, "dual": res.dual}
+        return self._solution(q, u, h, res.success, res.status, "newton", res.iterations, counter[0], kkt, elapsed)
+
     def residuals(self, q, u, h=None) -> np.ndarray:
         """The equations c_e (2.8, 2.10d, 2.9) at (q, u) (and the step h, default T / N), ((N + 1), n)."""
         tr = self.transcription
@@ -293,14 +405,20 @@ class Problem:
 
     def solve(self, solver: str = "ipopt", initial_guess=None, *, tol: float = 1e-8, max_iterations: int = 3000,
               options: Optional[dict] = None, verbose: bool = False) -> Solution:
-        """Solve with ``"ipopt"`` or ``"snopt"``; ``initial_guess`` (q (N+1, n), u (N, samples, m))
-        defaults to :meth:`initial_guess`; ``tol`` is the solver's optimality tolerance;
-        ``options`` adds solver options by name."""
+        """Solve with ``"ipopt"`` or ``"snopt"`` (through Drake: quasi-Newton), or ``"newton"``
+        (screwkit's interior-point Newton method with the exact Lagrangian Hessian, dense linear
+        algebra; no velocity bounds); ``initial_guess`` (q (N+1, n), u (N, samples, m)) defaults to
+        :meth:`initial_guess`; ``tol`` is the solver's optimality tolerance; ``options`` adds
+        Drake solver options by name."""
+        if solver == "newton":
+            if options:
+                raise ValueError("options are for the Drake solvers ('ipopt', 'snopt')")
+            return self._solve_newton(initial_guess, tol, max_iterations, verbose)
         from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
         from pydrake.solvers import IpoptSolver, MathematicalProgram, SnoptSolver, SolverOptions
 
         if solver not in ("ipopt", "snopt"):
-            raise ValueError(f"solver must be 'ipopt' or 'snopt', got {solver!r}")
+            raise ValueError(f"solver must be 'ipopt', 'snopt' or 'newton', got {solver!r}")
         tr, N, n, sm = self.transcription, self.N, self.dof, self.transcription.step_controls
         prog = MathematicalProgram()
         sq = self.q_scaling()
@@ -373,15 +491,7 @@ class Problem:
                                          f"dmoc equations {b.e_begin}..{b.e_end - 1}")
             binding.evaluator().SetGradientSparsityPattern([tuple(map(int, rc)) for rc in tr.sparsity(b)])
             bindings.append((b, binding))
-        q_init, u_init = self.initial_guess() if initial_guess is None else initial_guess
-        q_init, u_init = np.asarray(q_init, float), np.asarray(u_init, float)
-        if u_init.shape == (N, sm) and self.samples == 1:
-            u_init = u_init.reshape(N, 1, self.m)
-        if q_init.shape != (N + 1, n) or u_init.shape != (N, self.samples, self.m):
-            raise ValueError(f"initial_guess must be (q ({N + 1}, {n}), u ({N}, {self.samples}, {self.m})), "
-                             f"got {q_init.shape} and {u_init.shape}")
-        if not (np.all(np.isfinite(q_init)) and np.all(np.isfinite(u_init))):
-            raise ValueError("initial_guess must be finite")
+        q_init, u_init = self._guess(initial_guess)
         prog.SetInitialGuess(Q, q_init / sq)
         if sm:
             prog.SetInitialGuess(U, u_init.reshape(N, sm))
@@ -465,27 +575,11 @@ class Problem:
                    "dual": float(np.abs(r[free]).max(initial=0.0)) / scale}   # relative stationarity
             return kkt
 
-        nan = float("nan")
         try:   # a failed solve may end outside the system's domain: report NaN, keep the status
             kkt = kkt_report()
         except ValueError:
-            kkt = {"primal": nan, "bounds": nan, "dual": nan}
-        vi = self.integrator if not self.free_time else _variational.VariationalIntegrator(
-            self.system, h, self.method, self.force)
-        p, qd = np.full((N + 1, n), nan), np.full((N + 1, n), nan)
-        try:
-            for k in range(N):
-                p[k], pp = vi.legendre(q[k], q[k + 1], u[k] if sm else None)
-            p[N] = pp
-            qd = np.array([self.system.velocity(q[k], p[k]) for k in range(N + 1)])
-        except ValueError:
-            pass
-        t = np.linspace(0.0, N * h, N + 1)
-        u_times = t[:-1, None] + h * vi.nodes[None, :]
-        cost = h * float(wh @ u.ravel() ** 2) + (self.time_weight * N * h if self.free_time else 0.0)
-        return Solution(t=t, q=q, p=p, qd=qd, u=u, u_times=u_times, cost=cost,
-                        success=bool(result.is_success()), status=status, solver=solver, iterations=iterations,
-                        evaluations=counter[0], kkt=kkt, solve_time=elapsed)
+            kkt = {"primal": np.nan, "bounds": np.nan, "dual": np.nan}
+        return self._solution(q, u, h, bool(result.is_success()), status, solver, iterations, counter[0], kkt, elapsed)
 
 
 # --- the standard problems (the tests, examples and benchmarks solve these) -------------------

@@ -107,6 +107,53 @@ std::vector<std::pair<int, int>> Transcription::sparsity(const Block& b) const {
   return nz;
 }
 
+void Transcription::lagrangian_hessian(const double* q, const double* u, double h, const double* lambda,
+                                       double* blocks) const {
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  if (!(h >= 0.0 && std::isfinite(h))) throw std::invalid_argument("Transcription::lagrangian_hessian: h must be finite and > 0");
+  const int n = n_, sm = sm_, d = step_variables();
+  const double h0 = h > 0.0 ? h : vi_.h();
+  Eigen::VectorXd x(d), g_plus(d), g_minus(d);
+  variational::LegendreDerivatives D;
+  variational::LagrangianJet jet;
+  // the gradient of step k's terms (and of the boundary terms it carries) in x_k
+  auto gradient = [&](long k, const Eigen::VectorXd& xk, Eigen::VectorXd& g) {
+    const double hk = free_time_ ? xk[d - 1] : h0;
+    vi_.legendre_derivatives(xk.head(n), xk.segment(n, n), sm ? xk.data() + 2 * n : nullptr, D, hk);
+    const auto lk = Eigen::Map<const Eigen::VectorXd>(lambda + k * n, n);
+    const auto lk1 = Eigen::Map<const Eigen::VectorXd>(lambda + (k + 1) * n, n);
+    g.head(n) = D.dpp_dq0.transpose() * lk1 - D.dpm_dq0.transpose() * lk;
+    g.segment(n, n) = D.dpp_dq1.transpose() * lk1 - D.dpm_dq1.transpose() * lk;
+    if (sm) g.segment(2 * n, sm) = D.dpp_du.transpose() * lk1 - D.dpm_du.transpose() * lk;
+    if (free_time_) g[d - 1] = D.dpp_dh.dot(lk1) - D.dpm_dh.dot(lk);
+    if (k == 0) {  // + λ_0·D₂L(q_0, q̇⁰): gradient L_qv λ_0 in q_0
+      vi_.lagrangian().eval(xk.head(n), qd0_, jet, true);
+      g.head(n) += jet.Lqv * lk;
+    }
+    if (k == N_ - 1) {  // − λ_N·D₂L(q_N, q̇ᵀ)
+      vi_.lagrangian().eval(xk.segment(n, n), qdT_, jet, true);
+      g.segment(n, n) -= jet.Lqv * lk1;
+    }
+  };
+  for (long k = 0; k < N_; ++k) {
+    x.head(n) = Eigen::Map<const Eigen::VectorXd>(q + k * n, n);
+    x.segment(n, n) = Eigen::Map<const Eigen::VectorXd>(q + (k + 1) * n, n);
+    if (sm) x.segment(2 * n, sm) = Eigen::Map<const Eigen::VectorXd>(u + k * sm, sm);
+    if (free_time_) x[d - 1] = h0;
+    Eigen::Map<RowMajor> H(blocks + k * d * d, d, d);
+    for (int j = 0; j < d; ++j) {
+      const double xj = x[j], eps = 6e-6 * std::max(1.0, std::abs(xj));
+      x[j] = xj + eps;
+      gradient(k, x, g_plus);
+      x[j] = xj - eps;
+      gradient(k, x, g_minus);
+      x[j] = xj;
+      H.col(j) = (g_plus - g_minus) / (2.0 * eps);
+    }
+    H = (0.5 * (H + H.transpose())).eval();
+  }
+}
+
 Eigen::VectorXd Transcription::effort_weights(const Eigen::VectorXd& R) const {
   const int m = vi_.controls(), s = vi_.samples();
   if (R.size() != 0 && R.size() != m)

@@ -66,6 +66,15 @@ class Transcription {
   /// trapezoid: p⁻ the first, p⁺ the last), and the h column when the time is free. A superset of
   /// the non-zeros: a force's own zeros (joint torques: ∂f/∂u = I) are not known here.
   std::vector<std::pair<int, int>> sparsity(const Block& b) const;
+  /// Dimension of a step's variables x_k = (q_k, q_{k+1}, u_k[, h]): 2n + s·m (+ 1).
+  int step_variables() const noexcept { return 2 * n_ + sm_ + (free_time_ ? 1 : 0); }
+  /// The Hessian of λᵀc over the whole problem, as N dense step blocks (step_variables()² each,
+  /// row-major, into `blocks`): block k is ∇²_{x_k} of step k's terms λ_{k+1}·p⁺_k − λ_k·p⁻_k, with
+  /// the boundary terms λ_0·D₂L(q_0, q̇⁰) (in block 0) and −λ_N·D₂L(q_N, q̇ᵀ) (in block N − 1) —
+  /// central differences (step 6e-6 relative) of the analytic gradients. q: (N + 1)·n, u: N·s·m,
+  /// λ: (N + 1)·n, h: the step (0: the integrator's). For Newton-type solvers with the exact
+  /// Lagrangian Hessian.
+  void lagrangian_hessian(const double* q, const double* u, double h, const double* lambda, double* blocks) const;
   /// Weights w of the control effort ∫ Σ_j R_j u_j² dt ≈ Σ_i w_i u_i² over the stacked controls
   /// (N·s·m), by the scheme's quadrature (w = h b_l R_j: of the discrete Lagrangian's order 2) at
   /// the integrator's h (w/h is the same for any h). R: m positive weights (empty: all 1).
