@@ -1,10 +1,11 @@
-"""DMOC (screwkit.dmoc, IPOPT through Drake) on its three standard problems at N = 50, 100, 200,
-with Drake's DirectCollocation (SNOPT, N + 1 knots) on the same problems as the anchor where Drake
-has the plant (the two-link arm and the PUMA 560; the orbit is no MultibodyPlant):
+"""DMOC (screwkit.dmoc) on its three standard problems at N = 50, 100, 200, solved by screwkit's
+interior-point Newton method with the exact Hessian and by IPOPT and SNOPT through Drake (quasi-
+Newton), with Drake's DirectCollocation (SNOPT, N + 1 knots) on the same problems as the anchor
+where Drake has the plant (the two-link arm and the PUMA 560; the orbit is no MultibodyPlant):
 
 * wall time of the whole ``solve()`` (building the program, solving, the KKT report), median of
-  ``--reps`` runs; the solver's iterations; the optimal cost; the KKT residuals;
-* DMOC with SNOPT, and DirectCollocation's wall time and cost (one run each: they are slow).
+  ``--reps`` runs (one for the PUMA at N = 200); iterations; the optimal cost; the KKT residuals;
+* DMOC with SNOPT, and DirectCollocation's `Solve` time and cost (one run each: they are slow).
 
     python bench/bench_dmoc.py [--reps 3] [--sizes 50 100 200]
 """
@@ -45,26 +46,32 @@ def main():
     args = ap.parse_args()
     problems = [("orbit transfer", dmoc.orbit_transfer), ("two-link", dmoc.two_link),
                 ("PUMA 560", dmoc.puma560_point_to_point)]
-    print("- DMOC midpoint, IPOPT (L-BFGS, SPRAL) through Drake's MathematicalProgram; wall time of `solve()` "
-          f"(median of {args.reps}); anchor: Drake `DirectCollocation` with N + 1 knots, SNOPT, one run\n")
-    print("| problem | N | variables | DMOC IPOPT ms | iterations | cost | KKT primal / dual | DMOC SNOPT ms "
-          "| DirectCollocation ms | its cost | DirCol / DMOC time |")
-    print("|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|")
+    print("- DMOC midpoint; Newton: screwkit's interior point with the exact Hessian; IPOPT (L-BFGS, SPRAL) and SNOPT "
+          f"through Drake's MathematicalProgram; wall time of `solve()` (median of {args.reps}); anchor: Drake "
+          "`DirectCollocation` with N + 1 knots, SNOPT, one run\n")
+    print("| problem | N | variables | Newton ms | its | IPOPT ms | its | SNOPT ms | cost | KKT primal / dual (Newton) "
+          "| DirectCollocation ms | its cost | DirCol / Newton time |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|")
     for name, make in problems:
         for N in args.sizes:
             prob = make(N)
             reps = args.reps if name != "PUMA 560" or N <= 100 else 1
+            t_nt, nt = timed(lambda: prob.solve("newton"), reps)
             t, sol = timed(prob.solve, reps)
             t_sn, sn = timed(lambda: prob.solve("snopt"), 1)
-            sn_cell = f"{t_sn * 1e3:.0f}" + ("" if sn.success else " (failed)")
+            assert abs(nt.cost - sol.cost) < 1e-6 * sol.cost, (name, N, nt.cost, sol.cost)
+
+            def cell(t, s):
+                return f"{t * 1e3:.0f}" + ("" if s.success else " (failed)")
+
             dc = anchor(name, N)
             if dc is None:
                 dc_cells = "– | – | –"
             else:
-                dc_cells = f"{dc.solve_time * 1e3:.0f}{'' if dc.success else ' (failed)'} | {dc.cost:.6g} | {dc.solve_time / t:.1f}×"
-            ok = "" if sol.success else " (failed)"
-            print(f"| {name} | {N} | {prob.transcription.num_variables} | {t * 1e3:.0f}{ok} | {sol.iterations} | "
-                  f"{sol.cost:.8g} | {sol.kkt['primal']:.0e} / {sol.kkt['dual']:.0e} | {sn_cell} | {dc_cells} |")
+                dc_cells = f"{dc.solve_time * 1e3:.0f}{'' if dc.success else ' (failed)'} | {dc.cost:.6g} | {dc.solve_time / t_nt:.0f}×"
+            print(f"| {name} | {N} | {prob.transcription.num_variables} | {cell(t_nt, nt)} | {nt.iterations} | "
+                  f"{cell(t, sol)} | {sol.iterations} | {cell(t_sn, sn)} | {nt.cost:.8g} | "
+                  f"{nt.kkt['primal']:.0e} / {nt.kkt['dual']:.0e} | {dc_cells} |")
 
 
 if __name__ == "__main__":
