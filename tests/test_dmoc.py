@@ -104,9 +104,23 @@ def test_newton_with_the_exact_hessian_finds_ipopts_optimum(name, orbit_solution
         ref = prob.solve()
     sol = prob.solve("newton")
     assert sol.success and sol.solver == "newton" and sol.iterations <= 40
-    assert sol.kkt["primal"] < 1e-9 and sol.kkt["dual"] < 1e-8 and sol.kkt["bounds"] == 0.0
+    assert sol.kkt["primal"] < 1e-9 and sol.kkt["dual"] < 1e-8 and sol.kkt["bounds"] < 1e-6
+    assert np.abs(prob.residuals(sol.q, sol.u)).max() == sol.kkt["primal"]     # of the point returned
+    if name == "puma560_point_to_point":   # on its bounds, to IPOPT's relaxation 1e-8 |bound|
+        limit = np.asarray(dmoc.PUMA560_TORQUE_LIMITS)
+        assert np.all(np.abs(sol.u) <= limit * (1 + 1e-8)) and np.any(np.abs(sol.u) >= limit * (1 - 1e-6))
     assert abs(sol.cost - ref.cost) < 1e-7 * ref.cost
     assert np.abs(sol.q - ref.q).max() < 1e-4 * max(1.0, np.abs(ref.q).max())
+
+
+def test_newton_reports_an_infeasible_problem():
+    """Torques of at most 0.3 N m cannot hold the two-link at rest at (0.5, -0.5) against gravity:
+    Newton stops with success False, quickly, and says why."""
+    prob = dmoc.Problem(dmoc.two_link_chain(), 50, 1.0, np.zeros(2), np.zeros(2), [0.5, -0.5], np.zeros(2),
+                        gravity=dmoc.TWO_LINK_GRAVITY, bounds={"u": (-0.3, 0.3)})
+    sol = prob.solve("newton")
+    assert not sol.success and sol.status != "optimal" and sol.iterations < 200
+    assert sol.kkt["primal"] > 1e-3
 
 
 def test_newton_free_final_time_agrees_with_ipopt():

@@ -344,6 +344,18 @@ class Problem:
         steps = np.arange(N)[:, None]
         idx = np.hstack([steps * n + np.arange(2 * n), nq + steps * sm + np.arange(sm),
                          np.full((N, 1), nv - 1) if ft else np.zeros((N, 0), int)])
+        # the sparse Jacobian from the blocks: each block's pattern, mapped to global rows and columns
+        column = np.cumsum(free) - 1                       # z index -> free-variable index
+        pattern = []
+        for b in self._blocks():
+            nz = tr.sparsity(b)
+            qc = (b.q_end - b.q_begin) * n
+            local = nz[:, 1]
+            glob = np.where(local < qc, b.q_begin * n + local, nq + b.u_begin * sm + local - qc)
+            if ft:
+                glob = np.where(local == tr.shape(b)[1] - 1, nv - 1, glob)
+            keep = free[glob]
+            pattern.append((b, nz[keep, 0], nz[keep, 1], b.e_begin * n + nz[keep, 0], column[glob[keep]]))
         counter = [0]
 
         def full(x):
@@ -351,18 +363,26 @@ class Problem:
             z[free] = x
             return z
 
-        def evaluate(x):
+        def evaluate(x, jacobian):
             z = full(x)
             h = z[-1] if ft else self.h
-            c, J = tr.evaluate(block, z, True)
-            J = sp.csc_matrix(J)
-            counter[0] += 1
             f = h * float(wh @ z[iu] ** 2) + (self.time_weight * N * h if ft else 0.0)
+            if not jacobian:
+                return f, tr.evaluate(block, z)
+            counter[0] += 1
+            c = np.empty(tr.num_equations)
+            rows, cols, vals = [], [], []
+            for b, lr, lc, gr, gc in pattern:
+                cb, Jb = tr.evaluate(b, self._block_x(b, z[:nq].reshape(N + 1, n), z[iu].reshape(N, sm), h), True)
+                c[b.e_begin * n:b.e_end * n] = cb
+                rows.append(gr), cols.append(gc), vals.append(Jb[lr, lc])
+            J = sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                              shape=(tr.num_equations, int(free.sum())))
             g = np.zeros(nv)
             g[iu] = 2.0 * h * wh * z[iu]
             if ft:
                 g[-1] = wh @ z[iu] ** 2 + self.time_weight * N
-            return f, g[free], c, J[:, free]
+            return f, g[free], c, J
 
         d = tr.step_variables
         rows, cols = np.broadcast_to(idx[:, :, None], (N, d, d)).ravel(), np.broadcast_to(idx[:, None, :], (N, d, d)).ravel()
@@ -383,13 +403,12 @@ class Problem:
 
         start = time.perf_counter()
         res = _interior_point.solve(evaluate, hessian, z0[free], lo[free], hi[free], tol=tol,
-                                    max_iterations=min(max_iterations, 500), verbose=verbose)
+                                    max_iterations=max_iterations, verbose=verbose)
         elapsed = time.perf_counter() - start
         z = full(res.x)
         h = z[-1] if ft else self.h
         q, u = z[:nq].reshape(N + 1, n), z[iu].reshape(N, self.samples, self.m)
-        bounds = float(np.maximum(0.0, np.maximum(lo - z, z - hi)).max(initial=0.0))
-        kkt = {"primal": res.primal, "bounds": bounds, "dual": res.dual}
+        kkt = {"primal": res.primal, "bounds": res.bounds, "dual": res.dual}
         return self._solution(q, u, h, res.success, res.status, "newton", res.iterations, counter[0], kkt, elapsed)
 
     def residuals(self, q, u, h=None) -> np.ndarray:

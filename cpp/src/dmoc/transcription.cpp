@@ -44,7 +44,7 @@ void Transcription::evaluate(const Block& b, const double* q, const double* u, d
   check(b);
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const int n = n_, sm = sm_, R = rows(b), C = cols(b);
-  if (!(h >= 0.0 && std::isfinite(h))) throw std::invalid_argument("Transcription::evaluate: h must be finite and > 0");
+  if (!(h >= 0.0 && std::isfinite(h))) throw std::invalid_argument("Transcription::evaluate: h must be finite and >= 0 (0: the integrator's)");
   const long q_cols = (b.q_end - b.q_begin) * n;
   Eigen::Map<Eigen::VectorXd> cv(c, R);
   cv.setZero();
@@ -110,7 +110,7 @@ std::vector<std::pair<int, int>> Transcription::sparsity(const Block& b) const {
 void Transcription::lagrangian_hessian(const double* q, const double* u, double h, const double* lambda,
                                        double* blocks) const {
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  if (!(h >= 0.0 && std::isfinite(h))) throw std::invalid_argument("Transcription::lagrangian_hessian: h must be finite and > 0");
+  if (!(h >= 0.0 && std::isfinite(h))) throw std::invalid_argument("Transcription::lagrangian_hessian: h must be finite and >= 0 (0: the integrator's)");
   const int n = n_, sm = sm_, d = step_variables();
   const double h0 = h > 0.0 ? h : vi_.h();
   Eigen::VectorXd x(d), g_plus(d), g_minus(d);
@@ -142,7 +142,8 @@ void Transcription::lagrangian_hessian(const double* q, const double* u, double 
     if (free_time_) x[d - 1] = h0;
     Eigen::Map<RowMajor> H(blocks + k * d * d, d, d);
     for (int j = 0; j < d; ++j) {
-      const double xj = x[j], eps = 6e-6 * std::max(1.0, std::abs(xj));
+      // the step h is small and positive: a step relative to it (others: relative, at least 6e-6)
+      const double xj = x[j], eps = 6e-6 * ((free_time_ && j == d - 1) ? std::abs(xj) : std::max(1.0, std::abs(xj)));
       x[j] = xj + eps;
       gradient(k, x, g_plus);
       x[j] = xj - eps;
