@@ -39,6 +39,9 @@ class Transcription:
     def evaluate(self, block: Block, x: ArrayLike, jacobian: bool = False) -> Union[F64, Tuple[F64, F64]]: ...
     def sparsity(self, block: Block) -> npt.NDArray[np.int64]: ...  # (k, 2) rows, columns
     def effort_weights(self, R: Optional[ArrayLike] = None) -> F64: ...
+    @property
+    def step_variables(self) -> int: ...
+    def lagrangian_hessian(self, q: ArrayLike, u: ArrayLike, h: float, lam: ArrayLike) -> F64: ...  # (N, d, d)
 
 @dataclass
 class Solution:
