@@ -1,0 +1,191 @@
+"""The screwkit command line (console script ``screwkit``).
+
+    screwkit robots                                  # the catalogue, with each arm's kinematic family
+    screwkit fk ROBOT q1 ... qn [--json]             # the end-effector pose
+    screwkit ik ROBOT --pose x y z roll pitch yaw    # every inverse-kinematics solution
+    screwkit ik ROBOT --matrix FILE [--json]         # FILE: a 4x4 pose (text or .npy)
+
+ROBOT is a catalogue name or a URDF file with ``--base`` and ``--tip`` links (read through Drake).
+Angles are radians; roll-pitch-yaw is R = Rz(yaw) Ry(pitch) Rx(roll). Exit codes: 0 success, 1
+failure (an unreachable pose), 2 bad usage (unknown robot, wrong numbers, unreadable file). Errors
+are one line on stderr; ``--debug`` shows the traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import List, Optional
+
+import numpy as np
+
+
+class UsageError(Exception):
+    """Bad input: exit code 2."""
+
+
+class Failure(Exception):
+    """A well-posed request that has no answer (an unreachable pose): exit code 1."""
+
+
+def _chain(args):
+    from . import robots
+
+    name = args.robot
+    if name.lower().endswith(".urdf"):
+        if not (args.base and args.tip):
+            raise UsageError("a URDF robot needs --base LINK and --tip LINK")
+        if not Path(name).is_file():
+            raise UsageError(f"no such URDF file: {name}")
+        from .drake import chain_from_urdf
+
+        try:
+            return chain_from_urdf(name, args.base, args.tip)
+        except Exception as exc:   # Drake's parser errors are RuntimeErrors with long messages
+            raise UsageError(f"cannot read {name}: {str(exc).splitlines()[0]}") from exc
+    if name not in robots.names():
+        raise UsageError(f"unknown robot {name!r}; known: {', '.join(robots.names())} (or a .urdf file)")
+    return robots.get(name)
+
+
+def _rpy(roll, pitch, yaw):
+    cr, sr, cp, sp, cy, sy = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch), np.cos(yaw), np.sin(yaw)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def _rpy_of(R):
+    pitch = np.arcsin(-np.clip(R[2, 0], -1.0, 1.0))
+    return np.array([np.arctan2(R[2, 1], R[2, 2]), pitch, np.arctan2(R[1, 0], R[0, 0])])
+
+
+def _print(args, text):
+    if not args.quiet:
+        print(text)
+
+
+def cmd_robots(args) -> int:
+    from . import ik, robots
+
+    rows = []
+    for name in robots.names():
+        chain = robots.get(name)
+        rows.append({"name": name, "dof": chain.dof, "joints": chain.joint_types, "family": ik.classify(chain).family})
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        _print(args, f"{'robot':28s} {'dof':>3s}  {'joints':8s} family")
+        for r in rows:
+            _print(args, f"{r['name']:28s} {r['dof']:3d}  {r['joints']:8s} {r['family']}")
+    return 0
+
+
+def cmd_fk(args) -> int:
+    chain = _chain(args)
+    if len(args.q) != chain.dof:
+        raise UsageError(f"{chain.name or args.robot} has {chain.dof} joints; got {len(args.q)} values")
+    T = chain.fk(np.asarray(args.q, float))
+    if args.json:
+        print(json.dumps({"T": T.tolist(), "position": T[:3, 3].tolist(), "rpy": _rpy_of(T[:3, :3]).tolist()}))
+    else:
+        _print(args, np.array2string(T, precision=6, suppress_small=True))
+        _print(args, f"position {np.round(T[:3, 3], 6).tolist()}  rpy {np.round(_rpy_of(T[:3, :3]), 6).tolist()}")
+    return 0
+
+
+def _pose(args):
+    if (args.pose is None) == (args.matrix is None):
+        raise UsageError("give the pose as --pose x y z roll pitch yaw or as --matrix FILE")
+    if args.pose is not None:
+        T = np.eye(4)
+        T[:3, :3] = _rpy(*args.pose[3:])
+        T[:3, 3] = args.pose[:3]
+        return T
+    path = Path(args.matrix)
+    try:
+        T = np.load(path) if path.suffix == ".npy" else np.loadtxt(path, ndmin=2)
+    except (OSError, ValueError) as exc:
+        raise UsageError(f"cannot read a 4x4 matrix from {path}: {exc}") from exc
+    if T.shape != (4, 4) or not np.all(np.isfinite(T)):
+        raise UsageError(f"{path} must hold a finite 4x4 matrix, got shape {T.shape}")
+    return T
+
+
+def cmd_ik(args) -> int:
+    from . import ik
+
+    chain = _chain(args)
+    T = _pose(args)
+    try:
+        sols = ik.solve(chain, T)
+    except ValueError as exc:   # not a rigid transform, or a chain neither family nor 6R
+        raise UsageError(str(exc).splitlines()[0]) from exc
+    errors = [float(np.abs(chain.fk(q) - T).max()) for q in sols]
+    if args.json:
+        print(json.dumps({"solutions": np.asarray(sols).tolist(), "fk_error": errors}))
+    else:
+        _print(args, f"{len(sols)} solution(s) for {chain.name or args.robot}")
+        for k, (q, e) in enumerate(zip(sols, errors)):
+            _print(args, f"{k + 1:3d}  " + " ".join(f"{v: .6f}" for v in q) + f"   |fk - T| {e:.1e}")
+    if not len(sols):
+        raise Failure("the pose is unreachable (no solution within the joint limits)")
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="screwkit", description="Screw kinematics, IK and mechanics of robot arms.")
+    ap.add_argument("--quiet", action="store_true", help="print nothing but errors (and --json output)")
+    ap.add_argument("--debug", action="store_true", help="show tracebacks")
+    sub = ap.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("robots", help="list the catalogue with the kinematic family of each arm")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(run=cmd_robots)
+
+    def robot_args(p):
+        p.add_argument("robot", help="a catalogue name (see `screwkit robots`) or a URDF file")
+        p.add_argument("--base", help="URDF base link")
+        p.add_argument("--tip", help="URDF tip link")
+        p.add_argument("--json", action="store_true")
+
+    p = sub.add_parser("fk", help="forward kinematics: the end-effector pose at q")
+    robot_args(p)
+    p.add_argument("q", type=float, nargs="+", help="joint values (rad, m)")
+    p.set_defaults(run=cmd_fk)
+    p = sub.add_parser("ik", help="inverse kinematics: every solution for a pose")
+    robot_args(p)
+    p.add_argument("--pose", type=float, nargs=6, metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"))
+    p.add_argument("--matrix", help="a file with the 4x4 pose (whitespace text, or .npy)")
+    p.set_defaults(run=cmd_ik)
+    return ap
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    ap = parser()
+    try:
+        args = ap.parse_args(argv)
+    except SystemExit as exc:   # argparse: 2 for bad usage, 0 for --help
+        return int(exc.code or 0)
+    try:
+        return args.run(args)
+    except UsageError as exc:
+        if args.debug:
+            raise
+        print(f"screwkit: error: {exc}", file=sys.stderr)
+        return 2
+    except Failure as exc:
+        if args.debug:
+            raise
+        print(f"screwkit: {exc}", file=sys.stderr)
+        return 1
+    except Exception as exc:   # anything else is a failure, in one line
+        if args.debug:
+            raise
+        print(f"screwkit: error: {type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,110 @@
+"""The `screwkit` command line: each subcommand run as a subprocess, on good and bad input (exit codes
+0 / 1 / 2, one-line errors, JSON that agrees with the library)."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from screwkit import ik, robots
+
+
+def run(*args, cwd=None):
+    res = subprocess.run([sys.executable, "-m", "screwkit.cli", *map(str, args)], capture_output=True, text=True,
+                         timeout=300, cwd=cwd)
+    return res.returncode, res.stdout, res.stderr
+
+
+def test_console_script_is_installed():
+    script = Path(sys.executable).with_name("screwkit")
+    assert script.exists(), "pip install should create the `screwkit` console script"
+    res = subprocess.run([str(script), "robots"], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0 and "puma560" in res.stdout
+
+
+def test_robots_lists_the_catalogue_with_families():
+    rc, out, err = run("robots", "--json")
+    assert rc == 0 and err == ""
+    rows = json.loads(out)
+    assert [r["name"] for r in rows] == robots.names()
+    for r in rows:
+        chain = robots.get(r["name"])
+        assert r["dof"] == chain.dof and r["family"] == ik.classify(chain).family
+    rc, out, _ = run("robots")
+    assert rc == 0 and all(name in out for name in robots.names()) and "three_parallel" in out
+
+
+def test_fk_agrees_with_the_library():
+    q = [0.3, -0.5, 0.4, 0.6, -0.9, 0.2]
+    rc, out, _ = run("fk", "puma560", *q, "--json")
+    assert rc == 0
+    T = np.array(json.loads(out)["T"])
+    assert np.abs(T - robots.get("puma560").fk(q)).max() < 1e-15
+    rc, out, err = run("--quiet", "fk", "puma560", *q)
+    assert rc == 0 and out == "" and err == ""
+
+
+@pytest.mark.parametrize("robot", ["puma560", "ur5"])
+def test_ik_finds_the_configuration_back(tmp_path, robot):
+    chain = robots.get(robot)
+    q = np.array([0.3, -0.5, 0.4, 0.6, -0.9, 0.2])
+    T = chain.fk(q)
+    x, y, z = T[:3, 3]
+    yaw, pitch, roll = np.arctan2(T[1, 0], T[0, 0]), -np.arcsin(T[2, 0]), np.arctan2(T[2, 1], T[2, 2])
+    rc, out, _ = run("ik", robot, "--pose", x, y, z, roll, pitch, yaw, "--json")
+    assert rc == 0
+    res = json.loads(out)
+    sols = np.array(res["solutions"])
+    assert max(res["fk_error"]) < 1e-9
+    assert np.min(np.abs(np.angle(np.exp(1j * (sols - q)))).max(axis=1)) < 1e-9   # q is among them (mod 2 pi)
+    np.savetxt(tmp_path / "T.txt", T)
+    np.save(tmp_path / "T.npy", T)
+    for f in ("T.txt", "T.npy"):
+        rc, out2, _ = run("ik", robot, "--matrix", tmp_path / f, "--json")
+        assert rc == 0 and len(json.loads(out2)["solutions"]) == len(sols)
+    rc, out, _ = run("ik", robot, "--matrix", tmp_path / "T.txt")
+    assert rc == 0 and f"{len(sols)} solution(s)" in out
+
+
+def test_ik_from_a_urdf(tmp_path):
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text("""<robot name="arm">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="2"/><inertia ixx="0.01" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.3 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+</robot>""")
+    rc, out, _ = run("fk", urdf, "--base", "base", "--tip", "l2", 0.5, 0.0, "--json")
+    assert rc == 0 and np.allclose(json.loads(out)["position"], [0.3 * np.cos(0.5), 0.3 * np.sin(0.5), 0.0])
+    rc, _, err = run("fk", urdf, 0.5, 0.0)
+    assert rc == 2 and "--base" in err
+
+
+@pytest.mark.parametrize("args, code, message", [
+    (("fk", "nosuch", 0), 2, "unknown robot"),
+    (("fk", "puma560", 0, 0), 2, "has 6 joints"),
+    (("ik", "puma560"), 2, "--pose"),
+    (("ik", "puma560", "--matrix", "/nonexistent/T.txt"), 2, "cannot read"),
+    (("ik", "puma560", "--pose", 9, 9, 9, 0, 0, 0), 1, "unreachable"),
+    (("fk", "puma560", "x", 0, 0, 0, 0, 0), 2, "invalid float"),
+    (("frobnicate",), 2, "invalid choice"),
+    (("fk", "missing.urdf", "--base", "a", "--tip", "b", 0), 2, "no such URDF"),
+])
+def test_bad_input_gives_one_line_and_the_exit_code(args, code, message):
+    rc, out, err = run(*args)
+    assert rc == code and message in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) <= 2          # argparse prints its usage line too
+
+
+def test_a_non_rigid_matrix_and_debug(tmp_path):
+    np.savetxt(tmp_path / "bad.txt", 2.0 * np.eye(4))
+    rc, _, err = run("ik", "puma560", "--matrix", tmp_path / "bad.txt")
+    assert rc == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    rc, _, err = run("--debug", "fk", "nosuch", 0)
+    assert rc != 0 and "Traceback" in err
