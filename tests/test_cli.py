@@ -108,3 +108,30 @@ def test_a_non_rigid_matrix_and_debug(tmp_path):
     assert rc == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1
     rc, _, err = run("--debug", "fk", "nosuch", 0)
     assert rc != 0 and "Traceback" in err
+
+
+def test_demo_writes_a_report_whose_figures_exist(tmp_path):
+    from html.parser import HTMLParser
+
+    rc, out, err = run("demo", "--out", tmp_path / "out")
+    assert rc == 0, err
+    for field in ("ik_solutions_min_max", "path_ik_vs_closed_form", "tracking_error_start_end_m", "dmoc_cost_N100"):
+        assert field in out
+    values = dict(line.split(None, 1) for line in out.splitlines() if line.startswith(("path_ik", "ik_fk")))
+    assert float(values["path_ik_vs_closed_form"]) < 1e-6 and float(values["ik_fk_error"]) < 1e-9
+
+    class Images(HTMLParser):
+        srcs = []
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "img":
+                self.srcs.append(dict(attrs)["src"])
+
+    parser = Images()
+    parser.feed((tmp_path / "out" / "report.html").read_text())
+    assert len(parser.srcs) == 5
+    for src in parser.srcs:
+        png = tmp_path / "out" / src
+        assert png.exists() and png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+    rc, _, err = run("demo", "--robot", "nosuch")
+    assert rc == 2 and "unknown robot" in err

@@ -1,5 +1,6 @@
 """The screwkit command line (console script ``screwkit``).
 
+    screwkit demo [--robot puma560] [--out out/]     # the pipeline on a default path; out/report.html
     screwkit robots                                  # the catalogue, with each arm's kinematic family
     screwkit fk ROBOT q1 ... qn [--json]             # the end-effector pose
     screwkit ik ROBOT --pose x y z roll pitch yaw    # every inverse-kinematics solution
@@ -135,11 +136,34 @@ def cmd_ik(args) -> int:
     return 0
 
 
+def cmd_demo(args) -> int:
+    from . import _demo, robots
+
+    if args.robot not in robots.names():
+        raise UsageError(f"unknown robot {args.robot!r}; known: {', '.join(robots.names())}")
+    if robots.get(args.robot).dof != 6:
+        raise UsageError("the demo needs a 6-joint arm")
+    out = Path(args.out)
+    try:
+        summary = _demo.run(args.robot, out, log=lambda s: _print(args, s))
+    except RuntimeError as exc:
+        raise Failure(str(exc)) from exc
+    _print(args, f"{'quantity':32s} value")
+    for key, value in summary.items():
+        _print(args, f"{key:32s} {_demo._fmt(value)}")
+    _print(args, f"wrote {out / 'report.html'}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="screwkit", description="Screw kinematics, IK and mechanics of robot arms.")
     ap.add_argument("--quiet", action="store_true", help="print nothing but errors (and --json output)")
     ap.add_argument("--debug", action="store_true", help="show tracebacks")
     sub = ap.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("demo", help="the whole pipeline on a built-in default path, with an HTML report")
+    p.add_argument("--robot", default="puma560", help="a 6-joint catalogue arm (default puma560)")
+    p.add_argument("--out", default="out", help="the report's directory (default out/)")
+    p.set_defaults(run=cmd_demo)
     p = sub.add_parser("robots", help="list the catalogue with the kinematic family of each arm")
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=cmd_robots)
