@@ -135,3 +135,15 @@ def test_demo_writes_a_report_whose_figures_exist(tmp_path):
         assert png.exists() and png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
     rc, _, err = run("demo", "--robot", "nosuch")
     assert rc == 2 and "unknown robot" in err
+
+
+@pytest.mark.parametrize("robot", ["puma560", "general_6r"])
+def test_validate_agrees_with_drake(robot):
+    rc, out, err = run("validate", robot, "--samples", 10, "--json")
+    assert rc == 0, err
+    res = json.loads(out)
+    assert set(res["relative_error"]) == {"pose", "space Jacobian", "mass matrix", "bias (Coriolis)", "gravity forces",
+                                         "inverse dynamics"}
+    assert max(res["relative_error"].values()) < 1e-12
+    rc, out, _ = run("validate")
+    assert rc == 0 and "puma560" in out and out.count(" ok") == 6

@@ -2,6 +2,7 @@
 
     screwkit demo [--robot puma560] [--out out/]     # the pipeline on a default path; out/report.html
     screwkit robots                                  # the catalogue, with each arm's kinematic family
+    screwkit validate [ROBOT]                        # agreement with Drake's MultibodyPlant, per quantity
     screwkit fk ROBOT q1 ... qn [--json]             # the end-effector pose
     screwkit ik ROBOT --pose x y z roll pitch yaw    # every inverse-kinematics solution
     screwkit ik ROBOT --matrix FILE [--json]         # FILE: a 4x4 pose (text or .npy)
@@ -155,6 +156,61 @@ def cmd_demo(args) -> int:
     return 0
 
 
+def cmd_validate(args) -> int:
+    """screwkit against Drake's MultibodyPlant of the same chain at random states: the largest
+    error of each quantity, relative to its size; exit 1 if any exceeds 1e-9."""
+    from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
+
+    from . import dynamics
+    from .drake import plant_from_chain
+
+    chain = _chain(args)
+    n = chain.dof
+    g = np.array([0.0, 0.0, -9.81])
+    plant, ee = plant_from_chain(chain, gravity=g)
+    ctx = plant.CreateDefaultContext()
+    W = plant.world_frame()
+    dyn = dynamics.Dynamics(chain, gravity=g)
+    rng = np.random.default_rng(0)
+    lo = np.where(np.isfinite(chain.lower), chain.lower, -np.pi)
+    hi = np.where(np.isfinite(chain.upper), chain.upper, np.pi)
+    errors = {k: 0.0 for k in ("pose", "space Jacobian", "mass matrix", "bias (Coriolis)", "gravity forces",
+                               "inverse dynamics")}
+    massive = chain.masses.sum() > 0
+
+    def rel(a, b):
+        return float(np.abs(a - b).max() / max(1.0, np.abs(b).max()))
+
+    for _ in range(args.samples):
+        q, qd, qdd = rng.uniform(lo, hi), rng.normal(size=n), rng.normal(size=n)
+        plant.SetPositions(ctx, q)
+        plant.SetVelocities(ctx, qd)
+        X = plant.CalcRelativeTransform(ctx, W, ee).GetAsMatrix4()
+        errors["pose"] = max(errors["pose"], rel(chain.fk(q), X))
+        p_w = -X[:3, :3].T @ X[:3, 3]   # the world origin in end-effector coordinates
+        Js = plant.CalcJacobianSpatialVelocity(ctx, JacobianWrtVariable.kV, ee, p_w, W, W)
+        errors["space Jacobian"] = max(errors["space Jacobian"], rel(chain.jacobian_space(q), Js))
+        if massive:
+            errors["mass matrix"] = max(errors["mass matrix"], rel(dyn.mass_matrix(q), plant.CalcMassMatrix(ctx)))
+            errors["bias (Coriolis)"] = max(errors["bias (Coriolis)"], rel(dyn.bias(q, qd), plant.CalcBiasTerm(ctx)))
+            errors["gravity forces"] = max(errors["gravity forces"], rel(dyn.gravity_forces(q),
+                                                                       plant.CalcGravityGeneralizedForces(ctx)))
+            forces = MultibodyForces(plant)
+            plant.CalcForceElementsContribution(ctx, forces)   # gravity (and joint damping)
+            tau_d = plant.CalcInverseDynamics(ctx, qdd, forces)
+            errors["inverse dynamics"] = max(errors["inverse dynamics"], rel(dyn.inverse_dynamics(q, qd, qdd), tau_d))
+    bad = {k: v for k, v in errors.items() if v > 1e-9}
+    if args.json:
+        print(json.dumps({"robot": args.robot, "samples": args.samples, "relative_error": errors}))
+    else:
+        _print(args, f"{chain.name or args.robot}: screwkit vs Drake MultibodyPlant, {args.samples} random states")
+        for k, v in errors.items():
+            _print(args, f"  {k:22s} {v:9.1e}  {'ok' if v <= 1e-9 else 'DISAGREES'}")
+    if bad:
+        raise Failure(f"disagreement with Drake in {', '.join(bad)}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="screwkit", description="Screw kinematics, IK and mechanics of robot arms.")
     ap.add_argument("--quiet", action="store_true", help="print nothing but errors (and --json output)")
@@ -168,12 +224,17 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=cmd_robots)
 
-    def robot_args(p):
-        p.add_argument("robot", help="a catalogue name (see `screwkit robots`) or a URDF file")
+    def robot_args(p, optional=False):
+        p.add_argument("robot", help="a catalogue name (see `screwkit robots`) or a URDF file",
+                       **({"nargs": "?", "default": "puma560"} if optional else {}))
         p.add_argument("--base", help="URDF base link")
         p.add_argument("--tip", help="URDF tip link")
         p.add_argument("--json", action="store_true")
 
+    p = sub.add_parser("validate", help="cross-check kinematics and dynamics against Drake's MultibodyPlant")
+    robot_args(p, optional=True)
+    p.add_argument("--samples", type=int, default=50, help="random states (default 50)")
+    p.set_defaults(run=cmd_validate)
     p = sub.add_parser("fk", help="forward kinematics: the end-effector pose at q")
     robot_args(p)
     p.add_argument("q", type=float, nargs="+", help="joint values (rad, m)")
