@@ -16,12 +16,12 @@ from pathlib import Path
 import numpy as np
 
 
-def _frames(ax, G, color, label, every=20, size=0.03):
-    for k, g in enumerate(G[::every]):
+def _frames(ax, G, every=20, size=0.03):
+    """Every `every`-th frame of G as its x, y, z axes (red, green, blue) of length `size`."""
+    for g in G[::every]:
         for i, c in enumerate(("r", "g", "b")):
             a, b = g[:3, 3], g[:3, 3] + size * g[:3, i]
-            ax.plot([a[0], b[0]], [a[1], b[1]], [a[2], b[2]], color=c if color is None else color, lw=1,
-                    label=label if (k == 0 and i == 0) else None)
+            ax.plot([a[0], b[0]], [a[1], b[1]], [a[2], b[2]], color=c, lw=1)
 
 
 def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
@@ -105,20 +105,20 @@ def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
             dm = sol
     summary["dmoc_cost_N100"] = costs[-1]
 
-    figs = {}
+    figs = []
 
     def save(fig, name):
         fig.tight_layout()
         fig.savefig(out / name, dpi=100)
         plt.close(fig)
-        figs[name] = None
+        figs.append(name)
 
     fig = plt.figure(figsize=(11, 5))
     for i, (GG, title) in enumerate(((GF, "Frenet–Serret frames"), (G, "Bishop frames"))):
         ax = fig.add_subplot(1, 2, i + 1, projection="3d")
         ax.plot(*G[:, :3, 3].T, "k", lw=1)
         ax.plot(*(p0 + offsets).T, "ko", ms=4)
-        _frames(ax, GG, None, None)
+        _frames(ax, GG)
         ax.set_title(title)
     save(fig, "path_frames.png")
     fig, ax = plt.subplots(figsize=(8, 4))
