@@ -188,6 +188,7 @@ class Problem:
         self.samples, self.m = self.integrator.samples, force.controls
         self.effort = None if effort is None else _vector(effort, self.m, "effort")
         self.weights = self.transcription.effort_weights(self.effort)
+        self.unit_weights = self.weights / self.h   # per unit step: the effort is h * sum(unit_weights * u^2)
         bounds = {} if bounds is None else dict(bounds)
         unknown = set(bounds) - {"q", "u", "v"}
         if unknown:
@@ -309,7 +310,7 @@ class Problem:
             pass
         t = np.linspace(0.0, N * h, N + 1)
         u_times = t[:-1, None] + h * vi.nodes[None, :]
-        wh = self.weights / self.h
+        wh = self.unit_weights
         cost = h * float(wh @ u.ravel() ** 2) + (self.time_weight * N * h if self.free_time else 0.0)
         return Solution(t=t, q=q, p=p, qd=qd, u=u, u_times=u_times, cost=cost, success=success, status=status,
                         solver=solver, iterations=iterations, evaluations=evaluations, kkt=kkt, solve_time=elapsed)
@@ -338,7 +339,7 @@ class Problem:
         z0[:n], z0[N * n:nq] = self.q0, np.where(np.isnan(self.qT), z0[N * n:nq], self.qT)
         free = ~fixed
         block = tr.block(0, N + 1)
-        wh = self.weights / self.h
+        wh = self.unit_weights
         iu = slice(nq, nq + N * sm)
         # the rows and columns of each step's Hessian block in z: q_k, q_{k+1}, u_k (, h)
         steps = np.arange(N)[:, None]
@@ -459,7 +460,7 @@ class Problem:
                 for k in range(N):   # one small cost per step: Drake differentiates a cost densely in its variables
                     prog.AddQuadraticCost(np.diag(2.0 * w[k]), np.zeros(sm), U[k], is_convex=True)
             else:   # h sum_i (w_i / h0) u_i^2: bilinear in h and u^2
-                wh = self.weights / self.h
+                wh = self.unit_weights
 
                 def effort(x):
                     if x.dtype != object:
@@ -555,7 +556,7 @@ class Problem:
             status = f"SNOPT info {result.get_solver_details().info}"
             iterations = None
         h = float(result.GetSolution(H)[0]) if self.free_time else self.h
-        wh = self.weights / self.h                                    # effort weights per unit step
+        wh = self.unit_weights
 
         def kkt_report():
             # KKT residuals from the solver's multipliers (Drake's sign: grad f = sum of lambda^T grad g

@@ -79,6 +79,7 @@ class Problem:
     samples: int
     m: int
     weights: F64
+    unit_weights: F64
     free_time: bool
     T_bounds: Tuple[float, float]
     time_weight: float
