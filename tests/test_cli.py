@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from screwkit import ik, robots
+from offline_html import external_loads
 
 
 def run(*args, cwd=None):
@@ -110,6 +111,12 @@ def test_a_non_rigid_matrix_and_debug(tmp_path):
     assert rc != 0 and "Traceback" in err
 
 
+def values_of(out, key):
+    """The value column of the summary table's row `key`."""
+    rows = dict(line.split(None, 1) for line in out.splitlines() if line.strip())
+    return rows[key].strip()
+
+
 def test_demo_writes_a_report_whose_figures_exist(tmp_path):
     from html.parser import HTMLParser
 
@@ -117,8 +124,7 @@ def test_demo_writes_a_report_whose_figures_exist(tmp_path):
     assert rc == 0, err
     for field in ("ik_solutions_min_max", "path_ik_vs_closed_form", "tracking_error_start_end_m", "dmoc_cost_N100"):
         assert field in out
-    values = dict(line.split(None, 1) for line in out.splitlines() if line.startswith(("path_ik", "ik_fk")))
-    assert float(values["path_ik_vs_closed_form"]) < 1e-6 and float(values["ik_fk_error"]) < 1e-9
+    assert float(values_of(out, "path_ik_vs_closed_form")) < 1e-6 and float(values_of(out, "ik_fk_error")) < 1e-9
 
     class Images(HTMLParser):
         srcs = []
@@ -133,6 +139,10 @@ def test_demo_writes_a_report_whose_figures_exist(tmp_path):
     for src in parser.srcs:
         png = tmp_path / "out" / src
         assert png.exists() and png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+    page = (tmp_path / "out" / "animation.html").read_text(encoding="utf-8")
+    outside, payloads = external_loads(page)
+    assert outside == [] and any(b"set_animation" in p for p in payloads)
+    assert float(values_of(out, "tangent_twist_frenet_bishop_rad").split(" / ")[1]) < 1e-9  # Bishop: no twist
     rc, _, err = run("demo", "--robot", "nosuch")
     assert rc == 2 and "unknown robot" in err
 

@@ -4,7 +4,7 @@ A cubic spline tool path through five waypoints; its Bishop (and, for comparison
 motion; closed-form IK at every sample with the branch kept continuous; path-following IK against
 it; Selig & Wu's path-following controller simulated in Drake with gravity, started off the path;
 a DMOC minimum-effort point-to-point move between the path's ends (Newton, exact Hessian) with its
-convergence in N. Writes out/report.html and its PNG figures.
+convergence in N. Writes out/report.html, its PNG figures and out/animation.html (Meshcat).
 """
 
 from __future__ import annotations
@@ -22,6 +22,15 @@ def _frames(ax, G, every=20, size=0.03):
         for i, c in enumerate(("r", "g", "b")):
             a, b = g[:3, 3], g[:3, 3] + size * g[:3, i]
             ax.plot([a[0], b[0]], [a[1], b[1]], [a[2], b[2]], color=c, lw=1)
+
+
+def _twist_about_tangent(ts, G, V) -> float:
+    """The integral of |w . t| dt: how far a motion with space twists V = [w; v] turns the tool about
+    the path's unit tangent t (the velocity v + w x p of the origin p, normalised)."""
+    w = V[:, :3]
+    t = V[:, 3:] + np.cross(w, G[:, :3, 3])
+    rate = np.abs(np.einsum("ki,ki->k", w, t)) / np.linalg.norm(t, axis=1)
+    return float(np.sum(0.5 * (rate[1:] + rate[:-1]) * np.diff(ts)))
 
 
 def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
@@ -45,7 +54,8 @@ def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
                                 d_begin=[0.0, 0.05, 0.0], d_end=[-0.05, 0.0, 0.0])
     bishop, frenet = motion.BishopMotion(curve), motion.FrenetMotion(curve)
     G, V, _ = bishop.sample(ts)
-    GF = frenet.sample(ts)[0]
+    GF, VF, _ = frenet.sample(ts)
+    summary["tangent_twist_frenet_bishop_rad"] = (_twist_about_tangent(ts, GF, VF), _twist_about_tangent(ts, G, V))
     log(f"path: a cubic spline through 5 waypoints, 4 s, {len(ts)} samples (Bishop motion)")
 
     # closed-form IK at every sample, the branch kept continuous (nearest to the previous sample)
@@ -89,6 +99,7 @@ def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
     summary["drake_sim_s"] = time.perf_counter() - t0
     err = np.array([np.linalg.norm(chain.fk(q)[:3, 3] - g[:3, 3]) for q, g in zip(Q, G)])
     summary["tracking_error_start_end_m"] = (float(err[0]), float(err[-1]))
+    skd.meshcat_recording(chain, ts, Q, path=G[:, :3, 3], filename=out / "animation.html")
 
     # DMOC: a minimum-effort rest-to-rest move between the path's end configurations
     Ns, costs = (25, 50, 100), []
@@ -146,12 +157,57 @@ def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
     ax[1].legend()
     save(fig, "dmoc.png")
 
-    rows = "".join(f"<tr><td>{html.escape(k)}</td><td>{html.escape(_fmt(v))}</td></tr>" for k, v in summary.items())
-    imgs = "".join(f'<figure><img src="{n}" alt="{n}"><figcaption>{n}</figcaption></figure>' for n in figs)
-    (out / "report.html").write_text(
-        "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>screwkit demo</title></head><body>"
-        f"<h1>screwkit demo: {html.escape(robot)}</h1><table>{rows}</table>{imgs}</body></html>")
+    (out / "report.html").write_text(_report(robot, summary, figs), encoding="utf-8")
     return summary
+
+
+_SECTIONS = {
+    "path_frames.png": (
+        "The tool path and its frames",
+        "A clamped cubic spline through five waypoints (dots), 4 s long. Left, its Frenet–Serret frames:"
+        " the normal points to the centre of curvature, so the frame spins about the tangent at the"
+        " curve's torsion (and flips where the curvature vanishes). Right, its Bishop frames, which are"
+        " rotation-minimising: their angular velocity has no component along the tangent. Integrated"
+        " over the path, the tool turns {tangent_twist_frenet_bishop_rad} rad about the tangent"
+        " (Frenet / Bishop). The arm follows the Bishop motion."),
+    "joints.png": (
+        "Inverse kinematics along the path",
+        "Closed-form IK at each of the samples ({ik_solutions_min_max} solutions per pose,"
+        " {ik_us_per_pose} µs per pose; the largest forward-kinematics error is {ik_fk_error}). The"
+        " branch is kept continuous by taking the solution nearest to the previous sample, revolute"
+        " joints modulo 2π. The circles are path-following IK, which integrates the inverse Jacobian"
+        " applied to the Bishop motion's velocity screw ({path_ik_ms} ms); the two agree to"
+        " {path_ik_vs_closed_form} rad."),
+    "tracking_error.png": (
+        "The path-following controller in Drake",
+        "Selig and Wu's nonlinear path-following law (eq. 35) drives Drake's MultibodyPlant of the arm,"
+        " with gravity, from 0.02 rad off the path. The tool position error falls from"
+        " {tracking_error_start_end_m} m ({drake_sim_s} s of simulation). The file animation.html"
+        " replays this motion in Meshcat, with the path drawn in blue; it opens in a browser offline."),
+    "torques.png": (
+        "Controller torques",
+        "The joint torques the controller commands, gravity compensation included."),
+    "dmoc.png": (
+        "DMOC: a minimum-effort move",
+        "Discrete mechanics and optimal control: a rest-to-rest move between the path's end"
+        " configurations in 1.5 s, minimising the integral of |u|², solved by screwkit's interior-point"
+        " Newton method with the exact Hessian ({dmoc_iterations_N50} iterations, {dmoc_ms_N50} ms at"
+        " N = 50). Right, the cost converges at second order in the step h; the cost at N = 100 is"
+        " {dmoc_cost_N100}."),
+}
+
+
+def _report(robot, summary, figs) -> str:
+    values = {k: html.escape(_fmt(v)) for k, v in summary.items()}
+    rows = "".join(f"<tr><td>{html.escape(k)}</td><td>{v}</td></tr>" for k, v in values.items())
+    body = "".join(
+        f"<section><h2>{title}</h2><p>{text.format(**values)}</p>"
+        f'<figure><img src="{name}" alt="{title}"></figure></section>'
+        for name in figs for title, text in [_SECTIONS[name]])
+    return ("<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>screwkit demo</title>"
+            "<style>body{font-family:sans-serif;max-width:60em;margin:auto}img{max-width:100%}</style></head><body>"
+            f"<h1>screwkit demo: {html.escape(robot)}</h1><table>{rows}</table>{body}"
+            '<p><a href="animation.html">The Meshcat animation</a></p></body></html>')
 
 
 def _fmt(v):

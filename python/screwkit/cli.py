@@ -149,10 +149,10 @@ def cmd_demo(args) -> int:
         summary = _demo.run(args.robot, out, log=lambda s: _print(args, s))
     except RuntimeError as exc:
         raise Failure(str(exc)) from exc
-    _print(args, f"{'quantity':32s} value")
+    _print(args, f"{'quantity':34s} value")
     for key, value in summary.items():
-        _print(args, f"{key:32s} {_demo._fmt(value)}")
-    _print(args, f"wrote {out / 'report.html'}")
+        _print(args, f"{key:34s} {_demo._fmt(value)}")
+    _print(args, f"wrote {out / 'report.html'} and {out / 'animation.html'}")
     return 0
 
 

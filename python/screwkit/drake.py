@@ -26,6 +26,8 @@ Frames and conventions
 
 from __future__ import annotations
 
+import gc
+import logging
 from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
@@ -62,6 +64,7 @@ __all__ = [
     "chain_from_plant",
     "chain_from_urdf",
     "ControllerSystem",
+    "meshcat_recording",
     "simulate",
     "DirectCollocationResult",
     "direct_collocation",
@@ -172,6 +175,7 @@ def plant_from_chain(
     finalize: bool = True,
     parent_frame=None,
     check_inertia: bool = False,
+    visual: bool = False,
 ) -> DrakeChain:
     """Build a Drake MultibodyPlant with the kinematics and inertias of ``chain``.
 
@@ -211,6 +215,9 @@ def plant_from_chain(
         the triangle inequality) that Drake's IsPhysicallyValid() does not grant; by default an
         inertia Drake rejects is therefore built unchecked (``skip_validity_check``). True raises
         ValueError instead. (A massless link has zero inertia: the Chain enforces it.)
+    visual : also register illustration geometry with the plant's SceneGraph (the plant must come
+        from ``AddMultibodyPlantSceneGraph``): per link a cylinder on its joint axis and a rod to the
+        next joint, a base disc and the end-effector's axes (see :func:`meshcat_recording`).
     """
     if plant is None:
         plant = MultibodyPlant(time_step=time_step)
@@ -219,6 +226,9 @@ def plant_from_chain(
         raise ValueError(f"gravity must be a finite (3,) vector in the world frame, got {gravity!r}")
     if plant.is_finalized():
         raise ValueError("plant_from_chain: the given plant is already finalized")
+    if visual and not plant.geometry_source_is_registered():
+        raise ValueError("plant_from_chain(visual=True) needs a plant registered with a SceneGraph "
+                         "(from AddMultibodyPlantSceneGraph)")
     if parent_frame is None:
         parent_frame = plant.world_frame()
     n = chain.dof
@@ -241,7 +251,7 @@ def plant_from_chain(
         )
     instance = plant.AddModelInstance(instance_name)
 
-    bodies, joints, actuators = [], [], []
+    bodies, joints, actuators, joint_frames = [], [], [], []
     parent = parent_frame
     T_parent0 = np.eye(4)  # home pose of the parent frame in the chain's base frame
     for i in range(n):
@@ -263,6 +273,7 @@ def plant_from_chain(
         T_J0[:3, :3] = R
         T_J0[:3, 3] = origin
         axis_J = R.T @ axis_base
+        joint_frames.append((origin, axis_base))
         X_PF = _transform(inverse_se3(T_parent0) @ T_J0)
         X_BM = _transform(inverse_se3(T_L0) @ T_J0)
         jname = f"{name_prefix}joint{i + 1}"
@@ -289,11 +300,145 @@ def plant_from_chain(
             f"{name_prefix}ee", parent, _transform(inverse_se3(T_parent0) @ np.asarray(chain.home)), instance
         )
     )
+    if visual:
+        _register_visuals(plant, chain, parent_frame, bodies, joint_frames, name_prefix)
     if gravity is not None:
         plant.mutable_gravity_field().set_gravity_vector(g)
     if finalize:
         plant.Finalize()
     return DrakeChain(plant, ee, parent_frame, instance, bodies, joints, actuators)
+
+
+def _times(ts) -> np.ndarray:
+    """ts as a float array, checked: (m,), finite, strictly increasing."""
+    ts = np.asarray(ts, dtype=float)
+    if ts.ndim != 1 or ts.size < 1 or not np.all(np.isfinite(ts)) or np.any(np.diff(ts) <= 0):
+        raise ValueError("ts must be a non-empty, finite, strictly increasing (m,) array")
+    return ts
+
+
+def _along(a, b):
+    """The pose of a Drake Cylinder (axis z, centred) that spans the segment a-b, and its length."""
+    d = b - a
+    length = float(np.linalg.norm(d))
+    X = RigidTransform(RotationMatrix.MakeFromOneVector(d / length, 2), 0.5 * (a + b))
+    return X, length
+
+
+def _common_normal(o1, w1, o2, w2):
+    """The feet on the lines o1 + s w1 and o2 + t w2 (unit w) of their common normal; for parallel
+    lines, o1 and its foot on the second line."""
+    n = np.cross(w1, w2)
+    if np.linalg.norm(n) < 1e-9:
+        return o1, o2 + np.dot(o1 - o2, w2) * w2
+    d = o2 - o1
+    c = np.dot(w1, w2)
+    s = (np.dot(d, w1) - c * np.dot(d, w2)) / (1.0 - c * c)
+    t = (c * np.dot(d, w1) - np.dot(d, w2)) / (1.0 - c * c)
+    return o1 + s * w1, o2 + t * w2
+
+
+def _register_visuals(plant, chain, parent_frame, bodies, joint_frames, prefix) -> None:
+    """Illustration geometry for :func:`plant_from_chain`. On link i: a cylinder of radius r on
+    joint i's axis at its joint origin, and rods from there along the axis to the common normal with
+    joint i+1's axis, along that normal, then along axis i+1 to its joint origin (the last link's
+    rods run along its axis and then to the end-effector origin). A disc at the base; red, green
+    and blue rods on the end-effector's x, y, z axes. r is 3.5% of the length of the joint-origin
+    polyline at home, at least 5 mm."""
+    from pydrake.geometry import Cylinder, Sphere
+
+    home = np.asarray(chain.home, dtype=float)
+    frames0 = np.asarray(chain.link_frames_home, dtype=float)
+    n = len(bodies)
+    origins = [o for o, _ in joint_frames] + [home[:3, 3]]
+    reach = sum(float(np.linalg.norm(b - a)) for a, b in zip(origins[:-1], origins[1:]))
+    r = max(0.005, 0.035 * reach)
+    grey, orange = np.array([0.7, 0.7, 0.72, 1.0]), np.array([0.95, 0.55, 0.1, 1.0])
+
+    base = parent_frame.body()
+    X_base = parent_frame.GetFixedPoseInBodyFrame()
+    plant.RegisterVisualGeometry(base, X_base.multiply(RigidTransform([0.0, 0.0, -0.25 * r])),
+                                 Cylinder(2.0 * r, 0.5 * r), f"{prefix}base", np.array([0.25, 0.25, 0.3, 1.0]))
+    for i, body in enumerate(bodies):
+        T_Li = inverse_se3(frames0[i])   # home base-frame coordinates -> link i's
+        o, w = joint_frames[i]
+        if i + 1 < n:
+            route = [o, *_common_normal(o, w, *joint_frames[i + 1]), origins[i + 1]]
+        else:
+            route = [o, o + np.dot(origins[n] - o, w) * w, origins[n]]
+        route = [T_Li[:3, :3] @ x + T_Li[:3, 3] for x in route]
+        R_axis = RotationMatrix.MakeFromOneVector(T_Li[:3, :3] @ w, 2)
+        plant.RegisterVisualGeometry(body, RigidTransform(R_axis, route[0]), Cylinder(1.2 * r, 3.0 * r),
+                                     f"{prefix}joint{i + 1}_axis", orange)
+        for k, (a, b) in enumerate(zip(route[:-1], route[1:])):
+            if np.linalg.norm(b - a) > 1e-9:
+                X, length = _along(a, b)
+                plant.RegisterVisualGeometry(body, X, Cylinder(0.7 * r, length), f"{prefix}link{i + 1}_rod{k}", grey)
+                plant.RegisterVisualGeometry(body, RigidTransform(b), Sphere(0.7 * r), f"{prefix}link{i + 1}_end{k}", grey)
+    T_ee = inverse_se3(frames0[n - 1]) @ home    # the end-effector frame in the last link's frame
+    for k, name in enumerate("xyz"):
+        colour = np.zeros(4)
+        colour[k] = colour[3] = 1.0
+        X, length = _along(T_ee[:3, 3], T_ee[:3, 3] + 3.0 * r * T_ee[:3, k])
+        plant.RegisterVisualGeometry(bodies[-1], X, Cylinder(0.2 * r, length), f"{prefix}ee_{name}", colour)
+
+
+def _record(chain, ts, qs, path) -> str:
+    """meshcat_recording's Drake part: its Meshcat (and so its server) lives only in this call."""
+    from pydrake.geometry import Meshcat, MeshcatParams, MeshcatVisualizer, Rgba
+    from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+    from pydrake.systems.framework import DiagramBuilder
+
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    built = plant_from_chain(chain, gravity=None, plant=plant, finalize=False, visual=True)
+    plant.Finalize()
+    drake_log = logging.getLogger("drake")
+    level = drake_log.level
+    drake_log.setLevel(logging.WARNING)   # not Meshcat's "listening at <url>": nothing will connect
+    try:
+        meshcat = Meshcat(MeshcatParams(host="localhost"))
+    finally:
+        drake_log.setLevel(level)
+    MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    fps = min(60.0, max(1.0, (ts.size - 1) / max(ts[-1] - ts[0], 1e-9)))
+    meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
+    for t, q in zip(ts, qs):
+        context.SetTime(t - ts[0])
+        built.set_state(plant_context, q)
+        diagram.ForcedPublish(context)
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    if path is not None:
+        meshcat.SetLine("/path", np.asfortranarray(path.T), 2.0, Rgba(0.1, 0.3, 0.9, 1.0))
+    return meshcat.StaticHtml()
+
+
+def meshcat_recording(chain: Chain, ts, qs, *, path=None, filename=None) -> str:
+    """A self-contained HTML page that replays the motion ``qs`` (m, n) at the times ``ts`` (m,) of
+    ``chain`` (with the geometry of ``plant_from_chain(visual=True)``) in Drake's Meshcat viewer,
+    with an optional tool ``path`` (k, 3) drawn as a line. It is Meshcat's static-HTML export of a
+    recorded animation: one file, which opens in a browser without a server or a network
+    connection. The Meshcat server this needs listens on localhost only and is shut down before
+    returning. Writes the page to ``filename`` too, if given; returns it.
+    """
+    ts = _times(ts)
+    qs = np.asarray(qs, dtype=float)
+    n = chain.dof
+    if qs.shape != (ts.size, n) or not np.all(np.isfinite(qs)):
+        raise ValueError(f"qs must be a finite ({ts.size}, {n}) array (a row per time), got shape {qs.shape}")
+    if path is not None:
+        path = np.asarray(path, dtype=float)
+        if path.ndim != 2 or path.shape[1] != 3 or len(path) < 2 or not np.all(np.isfinite(path)):
+            raise ValueError(f"path must be a finite (k, 3) array of points, k >= 2, got shape {path.shape}")
+    page = _record(chain, ts, qs, path)
+    gc.collect()   # the diagram's Python objects hold the Meshcat in a reference cycle: its server stops now
+    if filename is not None:
+        Path(filename).write_text(page, encoding="utf-8")
+    return page
 
 
 # ----------------------------------------------------------------------------------------------
@@ -571,10 +716,8 @@ def simulate(
     from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
     from pydrake.systems.framework import DiagramBuilder
 
-    ts = np.asarray(ts, dtype=float)
+    ts = _times(ts)
     n = chain.dof
-    if ts.ndim != 1 or ts.size < 1 or not np.all(np.isfinite(ts)) or np.any(np.diff(ts) <= 0):
-        raise ValueError("ts must be a non-empty, finite, strictly increasing (m,) array")
     if controller.dof != n:
         raise ValueError(f"the controller has {controller.dof} joints, the chain {n}")
     q0, qd0 = (np.asarray(x, dtype=float) for x in (q0, qd0))
