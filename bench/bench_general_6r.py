@@ -1,6 +1,6 @@
 """General 6R inverse kinematics: screwkit (Raghavan–Roth elimination; Python single calls and
 one-thread batches, and the C++ figures of bench_general_6r --json) vs IK-Geo's gen_six_dof (a 2D
-search), same arms and poses, one process, interleaved rounds (bench_harness).
+search), same arms and poses, one process, interleaved rounds (screwkit._timing).
 
 Arms and poses are those of bench_general_6r.cpp (SplitMix64, bit for bit): the Manocha–Canny arm
 (DH a = (0.3, 1, 0, 1.5, 0, 0), d = (0, 0, 0.2, 0, 0, 0), α = (π/2, 1, π/2, 1, π/2, 1)) and random
@@ -19,14 +19,11 @@ generating q is among the exact solutions (mod 2π, 1e-6).
 import argparse
 import json
 import os
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_harness import Op, cycler, fmt_stat, run_interleaved, splitmix64_uniform, stat  # noqa: E402
-
-from screwkit import Chain, ik  # noqa: E402
+from screwkit import Chain, ik
+from screwkit._timing import Op, cycler, fmt_stat, run_interleaved, splitmix64_uniform, stat
 
 try:
     import ik_geo

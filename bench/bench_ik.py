@@ -14,7 +14,7 @@ Poses: T_k = chain.fk(q_k), q_k uniform in [−π, π)^6 from SplitMix64 (seed 2
 bit for bit the q of bench_ik.cpp. The first 1024 are the timing pool; all --check poses are used for
 accuracy. Every input is pre-built in the form its library takes (screwkit / EAIK: C-ordered (4, 4)
 ndarrays, the batches a (1024, 4, 4) array / a list of them; IK-Geo: nested lists, its fastest
-input), so no conversion is timed. Timing: the interleaved harness of bench_harness.py.
+input), so no conversion is timed. Timing: the interleaved harness of screwkit._timing.
 
   python bench/bench_ik.py [--rounds N] [--batch-ms T] [--check N] [--pin CPU] [--cxx-json F] [--markdown]
 """
@@ -33,7 +33,7 @@ import numpy as np
 import screwkit
 from screwkit import ik, robots
 
-from bench_harness import Op, cycler, fmt_stat, run_interleaved, splitmix64_uniform, stat
+from screwkit._timing import Op, cycler, fmt_stat, run_interleaved, splitmix64_uniform, stat
 
 try:
     from eaik.IK_DH import DhRobot

@@ -6,16 +6,12 @@ path-following IK per second of motion (PUMA 560 along a Bishop motion on a 5-po
     python bench/bench_motion.py
 """
 
-import os
-import sys
 import time
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_harness import splitmix64_uniform  # noqa: E402
-
-from screwkit import ik, lie, motion, robots  # noqa: E402
+from screwkit import ik, lie, motion, robots
+from screwkit._timing import splitmix64_uniform
 
 
 def best_of(f, reps=7):

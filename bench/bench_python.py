@@ -22,7 +22,7 @@ import numpy as np
 import screwkit
 from screwkit import lie
 
-from bench_harness import Op, cycler, fmt_stat, run_interleaved, stat
+from screwkit._timing import Op, cycler, fmt_stat, run_interleaved, stat
 
 try:
     import pinocchio as pin

@@ -157,3 +157,56 @@ def test_validate_agrees_with_drake(robot):
     assert max(res["relative_error"].values()) < 1e-12
     rc, out, _ = run("validate")
     assert rc == 0 and "puma560" in out and out.count(" ok") == 6
+
+
+def test_bench_times_screwkit_beside_the_anchors():
+    rc, out, err = run("bench", "--json", "--rounds", 3)
+    assert rc == 0, err
+    rows = {r["operation"]: r for r in json.loads(out)}
+    kinematics = [k for k in rows if k.startswith("puma560 ") and "IK" not in k]
+    assert len(kinematics) == 4 and any("IK" in k for k in rows) and any("minimum effort" in k for k in rows)
+    for name, r in rows.items():
+        assert all(np.isfinite(v) and v > 0 for v in r["us"].values()) and "screwkit" in r["us"]
+        if name in kinematics:   # Drake is always there; Pinocchio when installed
+            assert "Drake" in r["us"] and max(r["agreement"].values()) < 1e-12
+        elif "IK" in name:       # EAIK and IK-Geo when installed: the same solution sets
+            assert all(v == 0 for v in r["agreement"].values())
+        else:                    # DMOC vs DirectCollocation: the same optimum, to discretisation
+            assert 0 < r["agreement"]["Drake"] < 1e-2
+    rc, out, _ = run("bench", "ik", "--rounds", 3)
+    assert rc == 0 and "closed-form IK" in out and "mass matrix" not in out
+    rc, _, err = run("bench", "nosuch")
+    assert rc == 2 and "unknown bench section" in err and len(err.strip().splitlines()) == 1
+
+
+def test_progress_bars_only_on_a_terminal():
+    import fcntl
+    import os
+    import pty
+    import struct
+    import termios
+
+    def stderr_on_a_terminal(*args):
+        master, slave = pty.openpty()
+        fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))   # 24 x 100 characters
+        proc = subprocess.Popen([sys.executable, "-m", "screwkit.cli", *map(str, args)], stdout=subprocess.DEVNULL,
+                                stderr=slave)
+        os.close(slave)
+        chunks = []
+        while True:
+            try:
+                data = os.read(master, 4096)
+            except OSError:   # the child closed the terminal
+                break
+            if not data:
+                break
+            chunks.append(data)
+        assert proc.wait(timeout=300) == 0
+        os.close(master)
+        return b"".join(chunks).decode(errors="replace")
+
+    shown = stderr_on_a_terminal("validate", "--samples", 20)
+    assert "random states" in shown and "/20 [" in shown
+    assert stderr_on_a_terminal("--quiet", "validate", "--samples", 20) == ""
+    rc, _, err = run("validate", "--samples", 20)   # stderr a pipe: no bar
+    assert rc == 0 and err == ""

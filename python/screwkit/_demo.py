@@ -33,7 +33,12 @@ def _twist_about_tangent(ts, G, V) -> float:
     return float(np.sum(0.5 * (rate[1:] + rate[:-1]) * np.diff(ts)))
 
 
-def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
+STEPS = ("path and frames", "closed-form IK", "path-following IK", "controller in Drake", "Meshcat recording",
+         "DMOC", "figures")
+
+
+def run(robot: str = "puma560", out: Path = Path("out"), log=print, done=lambda label: None) -> dict:
+    """The demo; log(text) reports, done(label) is called as each of STEPS ends."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -56,6 +61,7 @@ def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
     G, V, _ = bishop.sample(ts)
     GF, VF, _ = frenet.sample(ts)
     summary["tangent_twist_frenet_bishop_rad"] = (_twist_about_tangent(ts, GF, VF), _twist_about_tangent(ts, G, V))
+    done("path and frames")
     log(f"path: a cubic spline through 5 waypoints, 4 s, {len(ts)} samples (Bishop motion)")
 
     # closed-form IK at every sample, the branch kept continuous (nearest to the previous sample)
@@ -83,12 +89,14 @@ def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
     summary["ik_us_per_pose"] = (time.perf_counter() - t0) / len(ts) * 1e6
     summary["ik_solutions_min_max"] = (int(min(counts)), int(max(counts)))
     summary["ik_fk_error"] = float(max(np.abs(chain.fk(q) - g).max() for q, g in zip(Q_ik, G)))
+    done("closed-form IK")
 
     # path-following IK (integrating J^-1 of the motion's velocity screw) against it
     t0 = time.perf_counter()
     Q_pf = motion.follow_path(chain, bishop, Q_ik[0], ts)
     summary["path_ik_ms"] = (time.perf_counter() - t0) * 1e3
     summary["path_ik_vs_closed_form"] = float(np.abs(Q_pf - Q_ik).max())
+    done("path-following IK")
 
     # the path-following controller in Drake, with gravity, started 0.02 rad off the path
     model = dynamics.Dynamics(chain)
@@ -99,7 +107,9 @@ def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
     summary["drake_sim_s"] = time.perf_counter() - t0
     err = np.array([np.linalg.norm(chain.fk(q)[:3, 3] - g[:3, 3]) for q, g in zip(Q, G)])
     summary["tracking_error_start_end_m"] = (float(err[0]), float(err[-1]))
+    done("controller in Drake")
     skd.meshcat_recording(chain, ts, Q, path=G[:, :3, 3], filename=out / "animation.html")
+    done("Meshcat recording")
 
     # DMOC: a minimum-effort rest-to-rest move between the path's end configurations
     Ns, costs = (25, 50, 100), []
@@ -115,6 +125,7 @@ def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
             summary["dmoc_iterations_N50"] = sol.iterations
             dm = sol
     summary["dmoc_cost_N100"] = costs[-1]
+    done("DMOC")
 
     figs = []
 
@@ -158,6 +169,7 @@ def run(robot: str = "puma560", out: Path = Path("out"), log=print) -> dict:
     save(fig, "dmoc.png")
 
     (out / "report.html").write_text(_report(robot, summary, figs), encoding="utf-8")
+    done("figures")
     return summary
 
 

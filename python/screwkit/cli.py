@@ -3,6 +3,7 @@
     screwkit demo [--robot puma560] [--out out/]     # the pipeline on a default path; out/report.html
     screwkit robots                                  # the catalogue, with each arm's kinematic family
     screwkit validate [ROBOT]                        # agreement with Drake's MultibodyPlant, per quantity
+    screwkit bench [--json]                          # screwkit beside the anchors installed here
     screwkit fk ROBOT q1 ... qn [--json]             # the end-effector pose
     screwkit ik ROBOT --pose x y z roll pitch yaw    # every inverse-kinematics solution
     screwkit ik ROBOT --matrix FILE [--json]         # FILE: a 4x4 pose (text or .npy)
@@ -10,7 +11,8 @@
 ROBOT is a catalogue name or a URDF file with ``--base`` and ``--tip`` links (read through Drake).
 Angles are radians; roll-pitch-yaw is R = Rz(yaw) Ry(pitch) Rx(roll). Exit codes: 0 success, 1
 failure (an unreachable pose), 2 bad usage (unknown robot, wrong numbers, unreadable file). Errors
-are one line on stderr; ``--debug`` shows the traceback.
+are one line on stderr; ``--debug`` shows the traceback. Steps that take more than a second show a
+progress bar on stderr when it is a terminal (not with ``--quiet``).
 """
 
 from __future__ import annotations
@@ -67,6 +69,14 @@ def _rpy_of(R):
 def _print(args, text):
     if not args.quiet:
         print(text)
+
+
+def _progress(args, total, desc):
+    """A tqdm progress bar on stderr, shown only on a terminal and not with --quiet."""
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, disable=True if args.quiet else None, leave=False, file=sys.stderr,
+                bar_format="{desc}: {bar} {n_fmt}/{total_fmt} [{elapsed}]")
 
 
 def cmd_robots(args) -> int:
@@ -145,10 +155,15 @@ def cmd_demo(args) -> int:
     if robots.get(args.robot).dof != 6:
         raise UsageError("the demo needs a 6-joint arm")
     out = Path(args.out)
-    try:
-        summary = _demo.run(args.robot, out, log=lambda s: _print(args, s))
-    except RuntimeError as exc:
-        raise Failure(str(exc)) from exc
+    with _progress(args, len(_demo.STEPS), "demo") as bar:
+        def step(label):
+            bar.set_description(label)
+            bar.update(1)
+
+        try:
+            summary = _demo.run(args.robot, out, log=lambda s: _print(args, s), done=step)
+        except RuntimeError as exc:
+            raise Failure(str(exc)) from exc
     _print(args, f"{'quantity':34s} value")
     for key, value in summary.items():
         _print(args, f"{key:34s} {_demo._fmt(value)}")
@@ -181,7 +196,9 @@ def cmd_validate(args) -> int:
     def rel(a, b):
         return float(np.abs(a - b).max() / max(1.0, np.abs(b).max()))
 
+    bar = _progress(args, args.samples, "random states")
     for _ in range(args.samples):
+        bar.update(1)
         q, qd, qdd = rng.uniform(lo, hi), rng.normal(size=n), rng.normal(size=n)
         plant.SetPositions(ctx, q)
         plant.SetVelocities(ctx, qd)
@@ -199,6 +216,7 @@ def cmd_validate(args) -> int:
             plant.CalcForceElementsContribution(ctx, forces)   # gravity (and joint damping)
             tau_d = plant.CalcInverseDynamics(ctx, qdd, forces)
             errors["inverse dynamics"] = max(errors["inverse dynamics"], rel(dyn.inverse_dynamics(q, qd, qdd), tau_d))
+    bar.close()
     bad = {k: v for k, v in errors.items() if v > 1e-9}
     if args.json:
         print(json.dumps({"robot": args.robot, "samples": args.samples, "relative_error": errors}))
@@ -211,11 +229,35 @@ def cmd_validate(args) -> int:
     return 0
 
 
+def cmd_bench(args) -> int:
+    """screwkit beside each anchor installed here (Drake; Pinocchio, EAIK, IK-Geo if importable): median
+    µs per call and the largest disagreement; exit 1 if kinematics or dynamics disagree."""
+    from . import _bench
+
+    sections = args.sections or list(_bench.SECTIONS)
+    unknown = [x for x in sections if x not in _bench.SECTIONS]
+    if unknown:
+        raise UsageError(f"unknown bench section {unknown[0]!r}; known: {', '.join(_bench.SECTIONS)}")
+    with _progress(args, len(sections) + 1, "bench") as bar:
+        rows = _bench.run(sections, rounds=args.rounds, progress=bar.update)
+    if args.json:
+        print(json.dumps([{"operation": r.operation, "us": r.us, "agreement": r.agreement, "unit": r.unit}
+                          for r in rows], indent=2))
+    else:
+        _print(args, _bench.table(rows))
+        _print(args, "µs: median per call from Python over interleaved rounds (solves: median of 3). "
+                     "Agreement: largest relative difference from screwkit, or poses whose solution sets differ.")
+    bad = _bench.failures(rows)
+    if bad:
+        raise Failure(f"screwkit disagrees with an anchor: {', '.join(bad)}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="screwkit", description="Screw kinematics, IK and mechanics of robot arms.")
     ap.add_argument("--quiet", action="store_true", help="print nothing but errors (and --json output)")
     ap.add_argument("--debug", action="store_true", help="show tracebacks")
-    sub = ap.add_subparsers(dest="command", required=True)
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     p = sub.add_parser("demo", help="the whole pipeline on a built-in default path, with an HTML report")
     p.add_argument("--robot", default="puma560", help="a 6-joint catalogue arm (default puma560)")
     p.add_argument("--out", default="out", help="the report's directory (default out/)")
@@ -235,6 +277,11 @@ def parser() -> argparse.ArgumentParser:
     robot_args(p, optional=True)
     p.add_argument("--samples", type=int, default=50, help="random states (default 50)")
     p.set_defaults(run=cmd_validate)
+    p = sub.add_parser("bench", help="time screwkit beside the anchors installed here (Drake, Pinocchio, EAIK, IK-Geo)")
+    p.add_argument("sections", nargs="*", metavar="SECTION", help="kinematics, ik, dmoc (default: all)")
+    p.add_argument("--rounds", type=int, default=15, help="interleaved timing rounds (default 15)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(run=cmd_bench)
     p = sub.add_parser("fk", help="forward kinematics: the end-effector pose at q")
     robot_args(p)
     p.add_argument("q", type=float, nargs="+", help="joint values (rad, m)")

@@ -55,6 +55,7 @@ except ImportError as exc:  # pragma: no cover - exercised only without Drake
     ) from exc
 
 from ._core import Chain
+from ._frames import joint_frames_home
 from .lie import inverse_se3
 
 __all__ = [
@@ -233,8 +234,8 @@ def plant_from_chain(
         parent_frame = plant.world_frame()
     n = chain.dof
     types = chain.joint_types
-    screws = np.asarray(chain.screws_home, dtype=float)
     frames0 = np.asarray(chain.link_frames_home, dtype=float)
+    T_J, axes_J = joint_frames_home(chain)
     masses = np.asarray(chain.masses, dtype=float)
     coms = np.asarray(chain.coms, dtype=float)
     inertias = np.asarray(chain.inertias, dtype=float)
@@ -259,21 +260,8 @@ def plant_from_chain(
         M_BBo_B = _spatial_inertia(masses[i], coms[i], inertias[i], i, check_inertia)
         body = plant.AddRigidBody(f"{name_prefix}link{i + 1}", instance, M_BBo_B)
 
-        w, v = screws[i, :3], screws[i, 3:]
-        R = T_L0[:3, :3]
-        o = T_L0[:3, 3]
-        if types[i] == "R":
-            p0 = np.cross(w, v)  # point of the axis closest to the base origin (|w| = 1)
-            origin = p0 + np.dot(w, o - p0) * w
-            axis_base = w
-        else:
-            origin = o
-            axis_base = v
-        T_J0 = np.eye(4)
-        T_J0[:3, :3] = R
-        T_J0[:3, 3] = origin
-        axis_J = R.T @ axis_base
-        joint_frames.append((origin, axis_base))
+        T_J0, axis_J = T_J[i], axes_J[i]
+        joint_frames.append((T_J0[:3, 3], T_J0[:3, :3] @ axis_J))
         X_PF = _transform(inverse_se3(T_parent0) @ T_J0)
         X_BM = _transform(inverse_se3(T_L0) @ T_J0)
         jname = f"{name_prefix}joint{i + 1}"

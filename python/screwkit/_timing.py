@@ -1,4 +1,4 @@
-"""The timing harness shared by the Python benchmarks (bench_python.py, bench_ik.py); see README.md.
+"""The timing harness of the Python benchmarks (bench/bench_python.py, bench_ik.py, …) and of `screwkit bench`.
 
 Every operation is a zero-argument callable timed with ``timeit.Timer(fn).timeit(number)``;
 ``number`` is calibrated so that a batch lasts about ``batch_ms``. The batches of all operations are

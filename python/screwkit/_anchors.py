@@ -1,0 +1,57 @@
+"""The anchors that `screwkit bench` (and bench/) compare with, built from a screwkit chain: each
+returns None when its library is not installed."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._frames import joint_frames_home
+from .lie import inverse_se3
+
+
+def pinocchio_model(chain):
+    """(model, data, ee frame id) of a Pinocchio model with the chain's kinematics, inertias and
+    armature (no damping): joint i moves the frame J_i of :func:`joint_frames_home` about or along
+    its axis, link i's inertia is expressed in J_i, and the frame "ee" is the chain's home pose M
+    in the last joint's frame. Pinocchio's motions are [v; w]. None without Pinocchio."""
+    try:
+        import pinocchio as pin
+    except ImportError:
+        return None
+    T_J, axes = joint_frames_home(chain)
+    frames0 = np.asarray(chain.link_frames_home, dtype=float)
+    model = pin.Model()
+    parent, T_parent = 0, np.eye(4)
+    for i, kind in enumerate(chain.joint_types):
+        X = inverse_se3(T_parent) @ T_J[i]
+        joint = pin.JointModelRevoluteUnaligned(axes[i]) if kind == "R" else pin.JointModelPrismaticUnaligned(axes[i])
+        parent = model.addJoint(parent, joint, pin.SE3(X[:3, :3], X[:3, 3]), f"joint{i + 1}")
+        X_JL = inverse_se3(T_J[i]) @ frames0[i]
+        inertia = pin.Inertia(float(chain.masses[i]), np.asarray(chain.coms[i], float), np.asarray(chain.inertias[i], float))
+        model.appendBodyToJoint(parent, pin.SE3(X_JL[:3, :3], X_JL[:3, 3]).act(inertia), pin.SE3.Identity())
+        T_parent = T_J[i]
+    X = inverse_se3(T_parent) @ np.asarray(chain.home, dtype=float)
+    ee = model.addFrame(pin.Frame("ee", parent, pin.SE3(X[:3, :3], X[:3, 3]), pin.FrameType.OP_FRAME))
+    model.armature = np.asarray(chain.armature, dtype=float).copy()
+    return model, model.createData(), ee
+
+
+def eaik_dh(dh):
+    """EAIK's DhRobot(alpha, a, d) of a standard DH table (zero offsets, no base or tool), or None."""
+    try:
+        from eaik.IK_DH import DhRobot
+    except ImportError:
+        return None
+    return DhRobot(dh.alpha, dh.a, dh.d)
+
+
+def ik_geo_robot(eaik_robot, family):
+    """IK-Geo's Robot.<family>(H, P) from EAIK's remodelled axes H and offsets P (p45 = p56 = 0, as the
+    spherical families need), or None. Its end frame is base-aligned at q = 0: it takes and returns
+    (R R_homeᵀ)ᵀ, the rotation transposed."""
+    try:
+        import ik_geo
+    except ImportError:
+        return None
+    H, P = eaik_robot.getRemodeled_H().T.copy(), eaik_robot.getRemodeled_P().T.copy()
+    return getattr(ik_geo.Robot, family)(H.tolist(), P.tolist())
