@@ -25,6 +25,7 @@ import argparse
 import json
 import os
 from importlib import metadata
+from importlib.util import find_spec
 import platform
 import sys
 
@@ -35,14 +36,10 @@ from screwkit import ik, robots
 
 from screwkit._timing import Op, cycler, fmt_stat, run_interleaved, splitmix64_uniform, stat
 
-try:
-    from eaik.IK_DH import DhRobot
-except ImportError:
-    DhRobot = None
-try:
-    import ik_geo
-except ImportError:
-    ik_geo = None
+from screwkit._anchors import eaik_dh, ik_geo_robot
+
+EAIK = find_spec("eaik") is not None
+IK_GEO = find_spec("ik_geo") is not None
 
 POOL = 1024
 SEED0 = 20240601
@@ -201,8 +198,8 @@ def main() -> int:
         ops.append(Op(name, f"screwkit batch {nthreads} thr", lambda f=solve_batch, B=TB: f(B, 0, False), POOL, cpus=many))
 
         # ---- EAIK
-        if DhRobot is not None:
-            er = DhRobot(t.alpha, t.a, t.d)
+        if EAIK:
+            er = eaik_dh(t)
             checks.append((f"{name} EAIK fk vs chain.fk", max(np.abs(er.fwdKin(q) - chain.fk(q)).max() for q in Qt[:256])))
             calc, bcalc = er._robot.calculate_IK, er._robot.calculate_IK_batched  # the bindings behind IK / IK_batched
             sols = [calc(x) for x in Tl]
@@ -217,9 +214,8 @@ def main() -> int:
             ops.append(Op(name, f"EAIK batched {nthreads} thr", lambda f=bcalc, L=TL, m=nthreads: f(L, m), POOL, cpus=many))
 
             # ---- IK-Geo, from EAIK's remodelled axes
-            if ik_geo is not None:
-                H, P = er.getRemodeled_H().T.copy(), er.getRemodeled_P().T.copy()
-                g = getattr(ik_geo.Robot, family)(H.tolist(), P.tolist())
+            if IK_GEO:
+                g = ik_geo_robot(er, family)
                 R_home = chain.fk(np.zeros(6))[:3, :3]
                 gin = [((x[:3, :3] @ R_home.T).T.tolist(), x[:3, 3].tolist()) for x in Tl]
                 Rg, pg = g.forward_kinematics(Qt[0].tolist())  # its fk returns the transposed rotation too
@@ -246,8 +242,8 @@ def main() -> int:
     cols = ["screwkit solve", "screwkit batch 1 thr", f"screwkit batch {nthreads} thr", "EAIK IK",
             "EAIK batched 1 thr", f"EAIK batched {nthreads} thr", "IK-Geo get_ik"]
     print(f"- bench_ik.py: Python {platform.python_version()}, numpy {np.__version__}, screwkit {screwkit.__version__} "
-          f"({screwkit.__file__}), eaik {_version('eaik') if DhRobot else 'not installed'}, "
-          f"ik-geo {_version('ik-geo') if ik_geo else 'not installed'}; {args.rounds} interleaved rounds, ~{args.batch_ms:g} ms "
+          f"({screwkit.__file__}), eaik {_version('eaik') if EAIK else 'not installed'}, "
+          f"ik-geo {_version('ik-geo') if IK_GEO else 'not installed'}; {args.rounds} interleaved rounds, ~{args.batch_ms:g} ms "
           f"batches, pool of {POOL} poses per robot; accuracy over {n_check} poses per robot")
     print(f"- CPUs: single-threaded rows pinned to CPU {args.pin}, the {nthreads}-thread rows on CPUs {many}"
           if one else "- CPUs: no pinning")
