@@ -10,6 +10,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.mark.parametrize("script, figures", [
+    ("demo.py", []),
     ("motion_frames.py", ["frames.png", "projected.png"]),
     ("path_following.py", ["path_following.png"]),
     ("dmoc_orbit.py", ["dmoc_orbit.png"]),
