@@ -96,6 +96,7 @@ def test_the_recording_is_one_offline_file(tmp_path):
     assert outside == []
     blob = b"".join(payloads)
     assert b"set_animation" in blob and b"/path" in blob
+    assert blob.count(b"set_object") >= 6 + 3 + 1 + 1   # joint cylinders, tool axes, base, path (and rods)
     for i in range(1, 7):
         assert f"puma560/link{i}".encode() in blob
     assert blob.count(b"set_animation") == 1

@@ -180,11 +180,12 @@ _SECTIONS = {
         " the normal points to the centre of curvature, so the frame spins about the tangent at the"
         " curve's torsion (and flips where the curvature vanishes). Right, its Bishop frames, which are"
         " rotation-minimising: their angular velocity has no component along the tangent. Integrated"
-        " over the path, the tool turns {tangent_twist_frenet_bishop_rad} rad about the tangent"
-        " (Frenet / Bishop). The arm follows the Bishop motion."),
+        " over the path, the Frenet frame turns {tangent_twist_frenet_bishop_rad[0]} rad about the"
+        " tangent and the Bishop frame {tangent_twist_frenet_bishop_rad[1]} rad. The arm follows the"
+        " Bishop motion."),
     "joints.png": (
         "Inverse kinematics along the path",
-        "Closed-form IK at each of the samples ({ik_solutions_min_max} solutions per pose,"
+        "Closed-form IK at each of the samples ({ik_solutions_min_max[0]} to {ik_solutions_min_max[1]} solutions per pose,"
         " {ik_us_per_pose} µs per pose; the largest forward-kinematics error is {ik_fk_error}). The"
         " branch is kept continuous by taking the solution nearest to the previous sample, revolute"
         " joints modulo 2π. The circles are path-following IK, which integrates the inverse Jacobian"
@@ -194,7 +195,7 @@ _SECTIONS = {
         "The path-following controller in Drake",
         "Selig and Wu's nonlinear path-following law (eq. 35) drives Drake's MultibodyPlant of the arm,"
         " with gravity, from 0.02 rad off the path. The tool position error falls from"
-        " {tracking_error_start_end_m} m ({drake_sim_s} s of simulation). The file animation.html"
+        " {tracking_error_start_end_m[0]} m to {tracking_error_start_end_m[1]} m ({drake_sim_s} s of simulation). The file animation.html"
         " replays this motion in Meshcat, with the path drawn in blue; it opens in a browser offline."),
     "torques.png": (
         "Controller torques",
@@ -210,8 +211,9 @@ _SECTIONS = {
 
 
 def _report(robot, summary, figs) -> str:
-    values = {k: html.escape(_fmt(v)) for k, v in summary.items()}
-    rows = "".join(f"<tr><td>{html.escape(k)}</td><td>{v}</td></tr>" for k, v in values.items())
+    rows = "".join(f"<tr><td>{html.escape(k)}</td><td>{html.escape(_fmt(v))}</td></tr>" for k, v in summary.items())
+    values = {k: [html.escape(_fmt(x)) for x in v] if isinstance(v, tuple) else html.escape(_fmt(v))
+              for k, v in summary.items()}
     body = "".join(
         f"<section><h2>{title}</h2><p>{text.format(**values)}</p>"
         f'<figure><img src="{name}" alt="{title}"></figure></section>'
