@@ -6,7 +6,7 @@ import pytest
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
-from screwkit import robots
+from screwkit import Chain, robots
 from screwkit.drake import meshcat_recording, plant_from_chain
 from offline_html import external_loads
 from random_chains import random_screw_chain
@@ -27,10 +27,20 @@ def _poses(chain, q):
             for g in inspector.GetAllGeometryIds()}
 
 
-@pytest.mark.parametrize("name", ["puma560", "ur5", "general_6r", "random"])
+def _nearly_parallel(eps):
+    """Joints 2 and 3 about axes eps apart, offset along them: their common normal is ~0.1/eps away."""
+    w = [np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0]), np.array([0.0, np.cos(eps), np.sin(eps)])]
+    p = [np.zeros(3), np.array([0.0, 0.1, 0.1]), np.array([0.4, 0.25, 0.2])]
+    M = np.eye(4)
+    M[:3, 3] = [0.8, 0.3, 0.1]
+    return Chain.from_screws(np.array([np.r_[a, -np.cross(a, b)] for a, b in zip(w, p)]), M, "RRR")
+
+
+@pytest.mark.parametrize("name", ["puma560", "ur5", "general_6r", "stanford_arm", "random", "nearly parallel"])
 def test_the_geometry_sits_on_the_joint_axes_and_the_tool(name):
     rng = np.random.default_rng(3)
-    chain = random_screw_chain(5, "RPRRPRR") if name == "random" else robots.get(name)
+    chain = {"random": lambda: random_screw_chain(5, "RPRRPRR"), "nearly parallel": lambda: _nearly_parallel(1e-6)}.get(
+        name, lambda: robots.get(name))()
     for _ in range(5):
         q = rng.uniform(-np.pi, np.pi, chain.dof)
         X = _poses(chain, q)
@@ -43,22 +53,37 @@ def test_the_geometry_sits_on_the_joint_axes_and_the_tool(name):
                 assert np.linalg.norm(np.cross(w, G[:3, 3]) + v) < 1e-12   # v = -w x p for p on the axis
             else:
                 assert abs(abs(G[:3, 2] @ v) - 1.0) < 1e-12
-        # each link's rods run from its joint cylinder to the next one's (or to the tool); the next
-        # joint's slide, when it is prismatic, moves its cylinder along its line
+        # link i's rods: from its joint cylinder along axis i to the common normal with axis i+1 (or
+        # to the normal through the cylinder, when that lies beyond reach), along it, then along
+        # axis i+1 to the next cylinder (which a prismatic joint i+1 slides along the axis), or
+        # for the last link along its axis and then to the tool
         ends = [X[f"joint{i + 1}_axis"][:3, 3] for i in range(chain.dof)] + [chain.fk(q)[:3, 3]]
+        axes = [X[f"joint{i + 1}_axis"][:3, 2] for i in range(chain.dof)]
+        reach = sum(np.linalg.norm(b - a) for a, b in zip(ends[:-1], ends[1:]))
+
+        def off_line(x, i):   # distance of x from joint i's axis
+            return np.linalg.norm(np.cross(x - ends[i], axes[i]))
+
         for i in range(chain.dof):
-            rods = sorted(k for k in X if k.startswith(f"link{i + 1}_rod"))
-            point = ends[i]
-            for rod in rods:
-                G = X[rod]
-                half = G[:3, 3] - point
-                assert abs(abs(half @ G[:3, 2]) - np.linalg.norm(half)) < 1e-12   # along the rod's axis
-                point = G[:3, 3] + half
-                assert np.linalg.norm(X[rod.replace("rod", "end")][:3, 3] - point) < 1e-12
-            gap = point - ends[i + 1]
-            if i + 1 < chain.dof and chain.joint_types[i + 1] == "P":
-                gap = np.cross(gap, X[f"joint{i + 2}_axis"][:3, 2])
-            assert np.linalg.norm(gap) < 1e-12
+            last = i + 1 == chain.dof
+            route = [ends[i]]
+            for k in range(2 if last else 3):   # a rod of zero length is left out
+                G = X.get(f"link{i + 1}_rod{k}")
+                if G is not None:
+                    half = G[:3, 3] - route[-1]
+                    assert abs(abs(half @ G[:3, 2]) - np.linalg.norm(half)) < 1e-12   # along the rod's axis
+                    assert 2 * np.linalg.norm(half) <= 3 * reach + 1e-9
+                    assert np.linalg.norm(X[f"link{i + 1}_end{k}"][:3, 3] - (G[:3, 3] + half)) < 1e-12
+                route.append(route[-1] if G is None else G[:3, 3] + half)
+            assert off_line(route[1], i) < 1e-12
+            if last:
+                assert np.linalg.norm(route[2] - ends[i + 1]) < 1e-12 and abs(axes[i] @ (route[2] - route[1])) < 1e-12
+                continue
+            normal = route[2] - route[1]
+            assert off_line(route[2], i + 1) < 1e-12 and abs(normal @ axes[i + 1]) < 1e-12
+            assert abs(normal @ axes[i]) < 1e-12 or np.linalg.norm(route[1] - route[0]) < 1e-12
+            gap = route[3] - ends[i + 1]
+            assert (off_line(route[3], i + 1) if chain.joint_types[i + 1] == "P" else np.linalg.norm(gap)) < 1e-12
         T = chain.fk(q)
         for k, axis in enumerate("xyz"):   # the tool's axes: rods along the end-effector's x, y, z
             G = X[f"ee_{axis}"]

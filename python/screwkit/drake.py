@@ -313,24 +313,27 @@ def _along(a, b):
     return X, length
 
 
-def _common_normal(o1, w1, o2, w2):
+def _common_normal(o1, w1, o2, w2, far):
     """The feet on the lines o1 + s w1 and o2 + t w2 (unit w) of their common normal; for parallel
-    lines, o1 and its foot on the second line."""
+    lines, or nearly parallel ones whose feet lie farther than ``far`` from o1 and o2, o1 and its
+    foot on the second line."""
     n = np.cross(w1, w2)
-    if np.linalg.norm(n) < 1e-9:
-        return o1, o2 + np.dot(o1 - o2, w2) * w2
-    d = o2 - o1
-    c = np.dot(w1, w2)
-    s = (np.dot(d, w1) - c * np.dot(d, w2)) / (1.0 - c * c)
-    t = (c * np.dot(d, w1) - np.dot(d, w2)) / (1.0 - c * c)
-    return o1 + s * w1, o2 + t * w2
+    if np.linalg.norm(n) > 1e-9:
+        d = o2 - o1
+        c = np.dot(w1, w2)
+        s = (np.dot(d, w1) - c * np.dot(d, w2)) / (1.0 - c * c)
+        t = (c * np.dot(d, w1) - np.dot(d, w2)) / (1.0 - c * c)
+        if max(abs(s), abs(t)) <= far:
+            return o1 + s * w1, o2 + t * w2
+    return o1, o2 + np.dot(o1 - o2, w2) * w2
 
 
 def _register_visuals(plant, chain, parent_frame, bodies, joint_frames, prefix) -> None:
     """Illustration geometry for :func:`plant_from_chain`. On link i: a cylinder of radius r on
     joint i's axis at its joint origin, and rods from there along the axis to the common normal with
-    joint i+1's axis, along that normal, then along axis i+1 to its joint origin (the last link's
-    rods run along its axis and then to the end-effector origin). A disc at the base; red, green
+    joint i+1's axis, along that normal, then along axis i+1 to its joint origin (for nearly
+    parallel axes whose normal lies farther away than the arm's reach, the normal through joint i's
+    origin; the last link's rods run along its axis and then to the end-effector origin). A disc at the base; red, green
     and blue rods on the end-effector's x, y, z axes. r is 3.5% of the length of the joint-origin
     polyline at home, at least 5 mm."""
     from pydrake.geometry import Cylinder, Sphere
@@ -351,7 +354,7 @@ def _register_visuals(plant, chain, parent_frame, bodies, joint_frames, prefix) 
         T_Li = inverse_se3(frames0[i])   # home base-frame coordinates -> link i's
         o, w = joint_frames[i]
         if i + 1 < n:
-            route = [o, *_common_normal(o, w, *joint_frames[i + 1]), origins[i + 1]]
+            route = [o, *_common_normal(o, w, *joint_frames[i + 1], reach), origins[i + 1]]
         else:
             route = [o, o + np.dot(origins[n] - o, w) * w, origins[n]]
         route = [T_Li[:3, :3] @ x + T_Li[:3, 3] for x in route]
