@@ -145,6 +145,8 @@ def test_demo_writes_a_report_whose_figures_exist(tmp_path):
     assert float(values_of(out, "tangent_twist_frenet_bishop_rad").split(" / ")[1]) < 1e-9  # Bishop: no twist
     rc, _, err = run("demo", "--robot", "nosuch")
     assert rc == 2 and "unknown robot" in err
+    rc, _, err = run("demo", "--out", tmp_path / "out" / "report.html")
+    assert rc == 2 and "is a file" in err
 
 
 @pytest.mark.parametrize("robot", ["puma560", "general_6r"])
@@ -177,6 +179,8 @@ def test_bench_times_screwkit_beside_the_anchors():
     assert rc == 0 and "closed-form IK" in out and "mass matrix" not in out
     rc, _, err = run("bench", "nosuch")
     assert rc == 2 and "unknown bench section" in err and len(err.strip().splitlines()) == 1
+    rc, _, err = run("bench", "--rounds", 0)
+    assert rc == 2 and "positive integer" in err and "Traceback" not in err
 
 
 def test_progress_bars_only_on_a_terminal():
@@ -205,8 +209,10 @@ def test_progress_bars_only_on_a_terminal():
         os.close(master)
         return b"".join(chunks).decode(errors="replace")
 
-    shown = stderr_on_a_terminal("validate", "--samples", 20)
-    assert "random states" in shown and "/20 [" in shown
-    assert stderr_on_a_terminal("--quiet", "validate", "--samples", 20) == ""
-    rc, _, err = run("validate", "--samples", 20)   # stderr a pipe: no bar
+    assert stderr_on_a_terminal("validate", "--samples", 20) == ""   # under a second: no bar
+    long = 30_000   # about 2 s
+    shown = stderr_on_a_terminal("validate", "--samples", long)
+    assert "random states" in shown and f"/{long} [" in shown
+    assert stderr_on_a_terminal("--quiet", "validate", "--samples", long) == ""
+    rc, _, err = run("validate", "--samples", long)   # stderr a pipe: no bar
     assert rc == 0 and err == ""

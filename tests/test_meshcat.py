@@ -125,10 +125,27 @@ def test_the_recording_is_one_offline_file(tmp_path):
     for i in range(1, 7):
         assert f"puma560/link{i}".encode() in blob
     assert blob.count(b"set_animation") == 1
-    # a page that did load something would be caught
-    assert external_loads('<script src="https://x/y.js"></script>')[0] == ["https://x/y.js"]
-    assert external_loads('<script>a</script><script>fetch("http://x/y")</script>')[0] == ['fetch("http://x/y")']
-    assert external_loads('<script>a</script><script>viewer.connect();</script>')[0] == ["connect()"]
+
+
+LIB = "<script>function library() {}</script>"   # the first script: the viewer's library
+
+
+@pytest.mark.parametrize("page", [
+    '<script src="https://x/y.js"></script>', '<img srcset="HTTPS://x/a.png 2x">', '<video poster="//x/p.png">',
+    '<input type="image" src="a.png">', '<svg><image href="http://x/i.png"/></svg>', '<base href="http://x/">',
+    '<meta http-equiv="refresh" content="0; url=http://x/">', '<link rel="stylesheet" href="s.css">',
+    '<style>body { background: URL(HTTPS://x/b.png) }</style>', '<style>@import "s.css";</style>',
+    '<div style="background: url(b.png)"></div>',
+    LIB + '<script>fetch("http://x/y")</script>', LIB + "<script>fetch (url)</script>",
+    LIB + "<script>viewer.connect();</script>", LIB + '<script>new WebSocket("ws://x")</script>',
+    LIB + "<script>new XMLHttpRequest()</script>", LIB + '<script>import("./m.js")</script>',
+    LIB + '<script type="module">\nimport x from "./m.js"\n</script>', LIB + '<script>new Image().src = "a.png"</script>',
+    LIB + '<script>fetch("data:text/plain,see%20https://x/y.png")</script>',
+    LIB + '<script>fetch("data:application/octet-binary;base64,aHR0cHM6Ly94L3kucG5n")</script>',
+])
+def test_the_offline_check_catches_a_load(page):
+    outside, _ = external_loads(page)
+    assert outside, page
 
 
 @pytest.mark.parametrize("ts, qs, path, message", [
@@ -140,3 +157,8 @@ def test_the_recording_is_one_offline_file(tmp_path):
 def test_recording_bad_input(ts, qs, path, message):
     with pytest.raises(ValueError, match=message):
         meshcat_recording(robots.get("puma560"), ts, qs, path=path)
+
+
+def test_recording_into_a_missing_directory(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        meshcat_recording(robots.get("puma560"), [0.0, 1.0], np.zeros((2, 6)), filename=tmp_path / "no" / "a.html")

@@ -9,15 +9,67 @@ from ._frames import joint_frames_home
 from .lie import inverse_se3
 
 
+class DrakeModel:
+    """Drake's MultibodyPlant of a chain (:func:`screwkit.drake.plant_from_chain`, gravity ``g`` in the
+    base frame) with one call per quantity, each setting the state it needs: fk(q) (a RigidTransform),
+    jacobian_space(q), mass_matrix(q), bias(q, qd), gravity_forces(q), inverse_dynamics(q, qd, qdd)
+    (gravity and damping included)."""
+
+    def __init__(self, chain, gravity):
+        from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
+
+        from .drake import plant_from_chain
+
+        self.plant, self.ee = plant_from_chain(chain, gravity=gravity)
+        self.ctx = self.plant.CreateDefaultContext()
+        self.W = self.plant.world_frame()
+        self.forces = MultibodyForces(self.plant)
+        self.kV = JacobianWrtVariable.kV
+
+    def _set(self, q, qd=None):
+        self.plant.SetPositions(self.ctx, q)
+        if qd is not None:
+            self.plant.SetVelocities(self.ctx, qd)
+
+    def fk(self, q):
+        self._set(q)
+        return self.plant.CalcRelativeTransform(self.ctx, self.W, self.ee)
+
+    def jacobian_space(self, q):
+        """Drake's spatial-velocity Jacobian of the end-effector frame's point at the world origin."""
+        X = self.fk(q)
+        return self.plant.CalcJacobianSpatialVelocity(self.ctx, self.kV, self.ee, X.inverse().translation(), self.W, self.W)
+
+    def mass_matrix(self, q):
+        self._set(q)
+        return self.plant.CalcMassMatrix(self.ctx)
+
+    def bias(self, q, qd):
+        self._set(q, qd)
+        return self.plant.CalcBiasTerm(self.ctx)
+
+    def gravity_forces(self, q):
+        self._set(q)
+        return self.plant.CalcGravityGeneralizedForces(self.ctx)
+
+    def inverse_dynamics(self, q, qd, qdd):
+        self._set(q, qd)
+        self.plant.CalcForceElementsContribution(self.ctx, self.forces)   # gravity and joint damping
+        return self.plant.CalcInverseDynamics(self.ctx, qdd, self.forces)
+
+
 def pinocchio_model(chain):
     """(model, data, ee frame id) of a Pinocchio model with the chain's kinematics, inertias and
     armature (no damping): joint i moves the frame J_i of :func:`joint_frames_home` about or along
     its axis, link i's inertia is expressed in J_i, and the frame "ee" is the chain's home pose M
-    in the last joint's frame. Pinocchio's motions are [v; w]. None without Pinocchio."""
+    in the last joint's frame. Pinocchio's motions are [v; w]. None without Pinocchio; ValueError for
+    a chain with joint damping, which Pinocchio's dynamics leaves out."""
     try:
         import pinocchio as pin
     except ImportError:
         return None
+    if np.any(np.asarray(chain.damping) != 0.0):
+        raise ValueError("pinocchio_model: the chain has joint damping, which Pinocchio's rnea and aba leave out")
     T_J, axes = joint_frames_home(chain)
     frames0 = np.asarray(chain.link_frames_home, dtype=float)
     model = pin.Model()

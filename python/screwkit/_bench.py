@@ -33,7 +33,8 @@ class Row:
     tolerance: Optional[float] = None                                    # disagreement that fails
 
 
-def _rel(a, b):
+def relative_difference(a, b) -> float:
+    """max |a - b| over max(1, max |b|)."""
     return float(np.abs(np.asarray(a) - np.asarray(b)).max() / max(1.0, np.abs(np.asarray(b)).max()))
 
 
@@ -58,11 +59,8 @@ def _same_set(A, B):
 
 def _kinematics_rows(rng) -> List[Row]:
     """fk, space Jacobian, mass matrix and inverse dynamics of the catalogue PUMA 560."""
-    from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
-
     from . import dynamics, robots
-    from ._anchors import pinocchio_model
-    from .drake import plant_from_chain
+    from ._anchors import DrakeModel, pinocchio_model
 
     chain = robots.get("puma560")
     n = chain.dof
@@ -81,32 +79,8 @@ def _kinematics_rows(rng) -> List[Row]:
     mass.fns["screwkit"] = lambda: dyn.mass_matrix(nq())
     inv.fns["screwkit"] = lambda: dyn.inverse_dynamics(*ns())
 
-    plant, ee = plant_from_chain(chain, gravity=g)
-    ctx = plant.CreateDefaultContext()
-    W = plant.world_frame()
-    forces = MultibodyForces(plant)
-    kV = JacobianWrtVariable.kV
-
-    def d_fk(q):
-        plant.SetPositions(ctx, q)
-        return plant.CalcRelativeTransform(ctx, W, ee)
-
-    def d_jac(q):
-        plant.SetPositions(ctx, q)
-        X = plant.CalcRelativeTransform(ctx, W, ee)
-        return plant.CalcJacobianSpatialVelocity(ctx, kV, ee, X.inverse().translation(), W, W)
-
-    def d_mass(q):
-        plant.SetPositions(ctx, q)
-        return plant.CalcMassMatrix(ctx)
-
-    def d_inv(q, qd, qdd):
-        plant.SetPositions(ctx, q)
-        plant.SetVelocities(ctx, qd)
-        plant.CalcForceElementsContribution(ctx, forces)
-        return plant.CalcInverseDynamics(ctx, qdd, forces)
-
-    anchors = {"Drake": (d_fk, d_jac, d_mass, d_inv)}
+    drake = DrakeModel(chain, g)
+    anchors = {"Drake": (drake.fk, drake.jacobian_space, drake.mass_matrix, drake.inverse_dynamics)}
     native = {"Drake": (lambda X: X.GetAsMatrix4(), np.asarray, np.asarray, np.asarray)}
     built = pinocchio_model(chain)
     if built is not None:
@@ -136,10 +110,10 @@ def _kinematics_rows(rng) -> List[Row]:
         jac.fns[lib] = lambda f=a_jac: f(nq())
         mass.fns[lib] = lambda f=a_mass: f(nq())
         inv.fns[lib] = lambda f=a_inv: f(*ns())
-        fk.agreement[lib] = max(_rel(chain.fk(q), c_fk(a_fk(q))) for q in Q)
-        jac.agreement[lib] = max(_rel(chain.jacobian_space(q), c_jac(a_jac(q))) for q in Q)
-        mass.agreement[lib] = max(_rel(dyn.mass_matrix(q), c_mass(a_mass(q))) for q in Q)
-        inv.agreement[lib] = max(_rel(dyn.inverse_dynamics(*x), c_inv(a_inv(*x))) for x in states)
+        fk.agreement[lib] = max(relative_difference(chain.fk(q), c_fk(a_fk(q))) for q in Q)
+        jac.agreement[lib] = max(relative_difference(chain.jacobian_space(q), c_jac(a_jac(q))) for q in Q)
+        mass.agreement[lib] = max(relative_difference(dyn.mass_matrix(q), c_mass(a_mass(q))) for q in Q)
+        inv.agreement[lib] = max(relative_difference(dyn.inverse_dynamics(*x), c_inv(a_inv(*x))) for x in states)
     for r in rows:
         r.tolerance = KIN_TOL
     return rows
@@ -185,8 +159,7 @@ def _dmoc_row() -> Row:
     from .drake import direct_collocation
 
     row = Row("two-link minimum effort, 50 steps (one solve)", unit="rel. cost difference")
-    problem = dmoc.two_link(50)
-    row.fns["screwkit"] = lambda: problem.solve("newton")
+    row.fns["screwkit"] = lambda: dmoc.two_link(50).solve("newton")   # each library builds its problem too
     row.fns["Drake"] = lambda: direct_collocation(dmoc.two_link_chain(), 51, 1.0, np.zeros(2), np.zeros(2),
                                                   [0.5, -0.5], np.zeros(2), gravity=dmoc.TWO_LINK_GRAVITY)
     ours, theirs = row.fns["screwkit"](), row.fns["Drake"]()

@@ -3,7 +3,7 @@
     screwkit demo [--robot puma560] [--out out/]     # the pipeline on a default path; out/report.html
     screwkit robots                                  # the catalogue, with each arm's kinematic family
     screwkit validate [ROBOT]                        # agreement with Drake's MultibodyPlant, per quantity
-    screwkit bench [--json]                          # screwkit beside the anchors installed here
+    screwkit bench [SECTION ...] [--json]            # screwkit beside the anchors installed here
     screwkit fk ROBOT q1 ... qn [--json]             # the end-effector pose
     screwkit ik ROBOT --pose x y z roll pitch yaw    # every inverse-kinematics solution
     screwkit ik ROBOT --matrix FILE [--json]         # FILE: a 4x4 pose (text or .npy)
@@ -11,8 +11,8 @@
 ROBOT is a catalogue name or a URDF file with ``--base`` and ``--tip`` links (read through Drake).
 Angles are radians; roll-pitch-yaw is R = Rz(yaw) Ry(pitch) Rx(roll). Exit codes: 0 success, 1
 failure (an unreachable pose), 2 bad usage (unknown robot, wrong numbers, unreadable file). Errors
-are one line on stderr; ``--debug`` shows the traceback. Steps that take more than a second show a
-progress bar on stderr when it is a terminal (not with ``--quiet``).
+are one line on stderr; ``--debug`` shows the traceback. Work that takes more than a second shows a
+progress bar on stderr, when stderr is a terminal (not with ``--quiet``).
 """
 
 from __future__ import annotations
@@ -72,11 +72,27 @@ def _print(args, text):
 
 
 def _progress(args, total, desc):
-    """A tqdm progress bar on stderr, shown only on a terminal and not with --quiet."""
+    """A tqdm progress bar on stderr, shown after the first second, only on a terminal and not with
+    --quiet."""
     from tqdm import tqdm
 
     return tqdm(total=total, desc=desc, disable=True if args.quiet else None, leave=False, file=sys.stderr,
-                bar_format="{desc}: {bar} {n_fmt}/{total_fmt} [{elapsed}]")
+                delay=1.0, bar_format="{desc}: {bar} {n_fmt}/{total_fmt} [{elapsed}]")
+
+
+def _log(args, text):
+    """Print a line of progress on stdout without breaking a progress bar."""
+    from tqdm import tqdm
+
+    if not args.quiet:
+        tqdm.write(text, file=sys.stdout)
+
+
+def _positive(text):
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {value}")
+    return value
 
 
 def cmd_robots(args) -> int:
@@ -155,13 +171,21 @@ def cmd_demo(args) -> int:
     if robots.get(args.robot).dof != 6:
         raise UsageError("the demo needs a 6-joint arm")
     out = Path(args.out)
-    with _progress(args, len(_demo.STEPS), "demo") as bar:
-        def step(label):
-            bar.set_description(label)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} is a file, not a directory")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"cannot create the directory {out}: {exc.strerror}") from exc
+    with _progress(args, len(_demo.STEPS), _demo.STEPS[0]) as bar:
+        following = iter(_demo.STEPS[1:])
+
+        def step(label):   # the bar names the step under way
             bar.update(1)
+            bar.set_description(next(following, "done"))
 
         try:
-            summary = _demo.run(args.robot, out, log=lambda s: _print(args, s), done=step)
+            summary = _demo.run(args.robot, out, log=lambda s: _log(args, s), done=step)
         except RuntimeError as exc:
             raise Failure(str(exc)) from exc
     _print(args, f"{'quantity':34s} value")
@@ -174,49 +198,35 @@ def cmd_demo(args) -> int:
 def cmd_validate(args) -> int:
     """screwkit against Drake's MultibodyPlant of the same chain at random states: the largest
     error of each quantity, relative to its size; exit 1 if any exceeds 1e-9."""
-    from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
-
     from . import dynamics
-    from .drake import plant_from_chain
+    from ._anchors import DrakeModel
+    from ._bench import relative_difference
 
     chain = _chain(args)
     n = chain.dof
     g = np.array([0.0, 0.0, -9.81])
-    plant, ee = plant_from_chain(chain, gravity=g)
-    ctx = plant.CreateDefaultContext()
-    W = plant.world_frame()
+    drake = DrakeModel(chain, g)
     dyn = dynamics.Dynamics(chain, gravity=g)
     rng = np.random.default_rng(0)
     lo = np.where(np.isfinite(chain.lower), chain.lower, -np.pi)
     hi = np.where(np.isfinite(chain.upper), chain.upper, np.pi)
-    errors = {k: 0.0 for k in ("pose", "space Jacobian", "mass matrix", "bias (Coriolis)", "gravity forces",
-                               "inverse dynamics")}
-    massive = chain.masses.sum() > 0
-
-    def rel(a, b):
-        return float(np.abs(a - b).max() / max(1.0, np.abs(b).max()))
-
-    bar = _progress(args, args.samples, "random states")
-    for _ in range(args.samples):
-        bar.update(1)
-        q, qd, qdd = rng.uniform(lo, hi), rng.normal(size=n), rng.normal(size=n)
-        plant.SetPositions(ctx, q)
-        plant.SetVelocities(ctx, qd)
-        X = plant.CalcRelativeTransform(ctx, W, ee).GetAsMatrix4()
-        errors["pose"] = max(errors["pose"], rel(chain.fk(q), X))
-        p_w = -X[:3, :3].T @ X[:3, 3]   # the world origin in end-effector coordinates
-        Js = plant.CalcJacobianSpatialVelocity(ctx, JacobianWrtVariable.kV, ee, p_w, W, W)
-        errors["space Jacobian"] = max(errors["space Jacobian"], rel(chain.jacobian_space(q), Js))
-        if massive:
-            errors["mass matrix"] = max(errors["mass matrix"], rel(dyn.mass_matrix(q), plant.CalcMassMatrix(ctx)))
-            errors["bias (Coriolis)"] = max(errors["bias (Coriolis)"], rel(dyn.bias(q, qd), plant.CalcBiasTerm(ctx)))
-            errors["gravity forces"] = max(errors["gravity forces"], rel(dyn.gravity_forces(q),
-                                                                       plant.CalcGravityGeneralizedForces(ctx)))
-            forces = MultibodyForces(plant)
-            plant.CalcForceElementsContribution(ctx, forces)   # gravity (and joint damping)
-            tau_d = plant.CalcInverseDynamics(ctx, qdd, forces)
-            errors["inverse dynamics"] = max(errors["inverse dynamics"], rel(dyn.inverse_dynamics(q, qd, qdd), tau_d))
-    bar.close()
+    pairs = {   # quantity: (screwkit, Drake), each of (q, qd, qdd)
+        "pose": (lambda q, qd, qdd: chain.fk(q), lambda q, qd, qdd: drake.fk(q).GetAsMatrix4()),
+        "space Jacobian": (lambda q, qd, qdd: chain.jacobian_space(q), lambda q, qd, qdd: drake.jacobian_space(q)),
+        "mass matrix": (lambda q, qd, qdd: dyn.mass_matrix(q), lambda q, qd, qdd: drake.mass_matrix(q)),
+        "bias (Coriolis)": (lambda q, qd, qdd: dyn.bias(q, qd), lambda q, qd, qdd: drake.bias(q, qd)),
+        "gravity forces": (lambda q, qd, qdd: dyn.gravity_forces(q), lambda q, qd, qdd: drake.gravity_forces(q)),
+        "inverse dynamics": (dyn.inverse_dynamics, drake.inverse_dynamics),
+    }
+    if not chain.masses.sum() > 0:   # a massless chain: kinematics only
+        pairs = {k: pairs[k] for k in ("pose", "space Jacobian")}
+    errors = {k: 0.0 for k in pairs}
+    with _progress(args, args.samples, "random states") as bar:
+        for _ in range(args.samples):
+            x = rng.uniform(lo, hi), rng.normal(size=n), rng.normal(size=n)
+            for k, (ours, theirs) in pairs.items():
+                errors[k] = max(errors[k], relative_difference(ours(*x), theirs(*x)))
+            bar.update(1)
     bad = {k: v for k, v in errors.items() if v > 1e-9}
     if args.json:
         print(json.dumps({"robot": args.robot, "samples": args.samples, "relative_error": errors}))
@@ -231,10 +241,11 @@ def cmd_validate(args) -> int:
 
 def cmd_bench(args) -> int:
     """screwkit beside each anchor installed here (Drake; Pinocchio, EAIK, IK-Geo if importable): median
-    µs per call and the largest disagreement; exit 1 if kinematics or dynamics disagree."""
+    µs per call and the largest disagreement; exit 1 if a row disagrees beyond its tolerance (1e-9
+    relative for kinematics and dynamics, 1e-2 for the DMOC costs of two discretisations)."""
     from . import _bench
 
-    sections = args.sections or list(_bench.SECTIONS)
+    sections = list(dict.fromkeys(args.sections)) or list(_bench.SECTIONS)   # each once, in the order given
     unknown = [x for x in sections if x not in _bench.SECTIONS]
     if unknown:
         raise UsageError(f"unknown bench section {unknown[0]!r}; known: {', '.join(_bench.SECTIONS)}")
@@ -275,11 +286,11 @@ def parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("validate", help="cross-check kinematics and dynamics against Drake's MultibodyPlant")
     robot_args(p, optional=True)
-    p.add_argument("--samples", type=int, default=50, help="random states (default 50)")
+    p.add_argument("--samples", type=_positive, default=50, help="random states (default 50)")
     p.set_defaults(run=cmd_validate)
     p = sub.add_parser("bench", help="time screwkit beside the anchors installed here (Drake, Pinocchio, EAIK, IK-Geo)")
     p.add_argument("sections", nargs="*", metavar="SECTION", help="kinematics, ik, dmoc (default: all)")
-    p.add_argument("--rounds", type=int, default=15, help="interleaved timing rounds (default 15)")
+    p.add_argument("--rounds", type=_positive, default=15, help="interleaved timing rounds (default 15)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=cmd_bench)
     p = sub.add_parser("fk", help="forward kinematics: the end-effector pose at q")

@@ -425,6 +425,8 @@ def meshcat_recording(chain: Chain, ts, qs, *, path=None, filename=None) -> str:
         path = np.asarray(path, dtype=float)
         if path.ndim != 2 or path.shape[1] != 3 or len(path) < 2 or not np.all(np.isfinite(path)):
             raise ValueError(f"path must be a finite (k, 3) array of points, k >= 2, got shape {path.shape}")
+    if filename is not None and not Path(filename).parent.is_dir():
+        raise ValueError(f"cannot write {filename}: its directory does not exist")
     page = _record(chain, ts, qs, path)
     gc.collect()   # the diagram's Python objects hold the Meshcat in a reference cycle: its server stops now
     if filename is not None:
