@@ -85,6 +85,8 @@ def test_ik_from_a_urdf(tmp_path):
     assert rc == 0 and np.allclose(json.loads(out)["position"], [0.3 * np.cos(0.5), 0.3 * np.sin(0.5), 0.0])
     rc, _, err = run("fk", urdf, 0.5, 0.0)
     assert rc == 2 and "--base" in err
+    rc, _, err = run("demo", "--robot", urdf, "--base", "base", "--tip", "l2", "--out", tmp_path / "out")
+    assert rc == 2 and "needs a 6-joint arm" in err and "has 2" in err
 
 
 @pytest.mark.parametrize("args, code, message", [

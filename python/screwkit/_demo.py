@@ -37,18 +37,18 @@ STEPS = ("path and frames", "closed-form IK", "path-following IK", "controller i
          "DMOC", "figures")
 
 
-def run(robot: str = "puma560", out: Path = Path("out"), log=print, done=lambda label: None) -> dict:
-    """The demo; log(text) reports, done(label) is called as each of STEPS ends."""
+def run(chain, robot: str, out: Path = Path("out"), log=print, done=lambda label: None) -> dict:
+    """The demo on a 6-joint chain called ``robot``; log(text) reports, done(label) is called as each
+    of STEPS ends."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from . import control, dmoc, dynamics, ik, motion, robots
+    from . import control, dmoc, dynamics, ik, motion
     from . import drake as skd
 
     out.mkdir(parents=True, exist_ok=True)
-    chain = dmoc.puma560_chain() if robot == "puma560" else robots.get(robot)
     summary = {"robot": robot}
     q_home = np.array([0.0, -0.6, 0.6, 0.0, 0.6, 0.0])[:chain.dof]
     p0 = chain.fk(q_home)[:3, 3]

@@ -164,12 +164,12 @@ def cmd_ik(args) -> int:
 
 
 def cmd_demo(args) -> int:
-    from . import _demo, robots
+    from . import _demo, dmoc
 
-    if args.robot not in robots.names():
-        raise UsageError(f"unknown robot {args.robot!r}; known: {', '.join(robots.names())}")
-    if robots.get(args.robot).dof != 6:
-        raise UsageError("the demo needs a 6-joint arm")
+    # the catalogue PUMA 560 with its motor inertias, which DMOC's conditioning wants
+    chain = dmoc.puma560_chain() if args.robot == "puma560" else _chain(args)
+    if chain.dof != 6:
+        raise UsageError(f"the demo needs a 6-joint arm; {chain.name or args.robot} has {chain.dof}")
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out} is a file, not a directory")
@@ -185,7 +185,7 @@ def cmd_demo(args) -> int:
             bar.set_description(next(following, "done"))
 
         try:
-            summary = _demo.run(args.robot, out, log=lambda s: _log(args, s), done=step)
+            summary = _demo.run(chain, args.robot, out, log=lambda s: _log(args, s), done=step)
         except RuntimeError as exc:
             raise Failure(str(exc)) from exc
     _print(args, f"{'quantity':34s} value")
@@ -270,7 +270,9 @@ def parser() -> argparse.ArgumentParser:
     ap.add_argument("--debug", action="store_true", help="show tracebacks")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     p = sub.add_parser("demo", help="the whole pipeline on a built-in default path, with an HTML report")
-    p.add_argument("--robot", default="puma560", help="a 6-joint catalogue arm (default puma560)")
+    p.add_argument("--robot", default="puma560", help="a 6-joint catalogue arm or URDF file (default puma560)")
+    p.add_argument("--base", help="URDF base link")
+    p.add_argument("--tip", help="URDF tip link")
     p.add_argument("--out", default="out", help="the report's directory (default out/)")
     p.set_defaults(run=cmd_demo)
     p = sub.add_parser("robots", help="list the catalogue with the kinematic family of each arm")
