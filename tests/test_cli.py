@@ -98,11 +98,15 @@ def test_ik_from_a_urdf(tmp_path):
     (("fk", "puma560", "x", 0, 0, 0, 0, 0), 2, "invalid float"),
     (("frobnicate",), 2, "invalid choice"),
     (("fk", "missing.urdf", "--base", "a", "--tip", "b", 0), 2, "no such URDF"),
+    (("validate", "nosuch"), 2, "unknown robot"),
+    (("validate", "--samples", 0), 2, "positive integer"),
+    (("robots", "--bogus"), 2, "unrecognized arguments"),
+    (("bench", "--rounds", "many"), 2, "must be a positive integer, got 'many'"),
 ])
 def test_bad_input_gives_one_line_and_the_exit_code(args, code, message):
     rc, out, err = run(*args)
     assert rc == code and message in err and "Traceback" not in err
-    assert len(err.strip().splitlines()) <= 2          # argparse prints its usage line too
+    assert len(err.strip().splitlines()) == 1
 
 
 def test_a_non_rigid_matrix_and_debug(tmp_path):

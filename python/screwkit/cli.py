@@ -89,9 +89,13 @@ def _log(args, text):
 
 
 def _positive(text):
-    value = int(text)
+    """argparse type: a positive integer."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
     if value < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {value}")
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
     return value
 
 
@@ -264,8 +268,15 @@ def cmd_bench(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage block), like the command's own."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="screwkit", description="Screw kinematics, IK and mechanics of robot arms.")
+    ap = _Parser(prog="screwkit", description="Screw kinematics, IK and mechanics of robot arms.")
     ap.add_argument("--quiet", action="store_true", help="print nothing but errors (and --json output)")
     ap.add_argument("--debug", action="store_true", help="show tracebacks")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
