@@ -70,6 +70,47 @@ def test_ik_finds_the_configuration_back(tmp_path, robot):
     assert rc == 0 and f"{len(sols)} solution(s)" in out
 
 
+def test_ik_options_near_copies_limits_max(tmp_path):
+    """--near sorts by distance and picks 2 pi copies near it, --all-copies gives every copy
+    inside the limits (UR5: +-2 pi, 64 per branch), --no-limits angles in (-pi, pi], --max N the
+    first N (with --near the nearest); outside the limits the message names the joint."""
+    chain = robots.get("ur5")
+    q = np.array([0.3, -0.5, 0.4, 0.6, -0.9, 0.2])
+    np.savetxt(tmp_path / "T.txt", chain.fk(q))
+    T = str(tmp_path / "T.txt")
+
+    def sols(*extra):
+        rc, out, err = run("ik", "ur5", "--matrix", T, "--json", *extra)
+        assert rc == 0, err
+        return np.array(json.loads(out)["solutions"])
+
+    one, every, free = sols(), sols("--all-copies"), sols("--no-limits")
+    assert len(one) == len(free) == 8 and len(every) == 64 * 8
+    assert np.all(np.abs(free) <= np.pi + 1e-12)
+    near = q + 2 * np.pi * np.array([-1, 1, 0, -1, 0, -1])  # inside the +-2 pi limits
+    ranked = sols("--near", *near)
+    assert np.allclose(ranked[0], near, atol=1e-9)   # the generating q in the copy nearest --near
+    d = np.linalg.norm(ranked - near, axis=1)
+    assert np.all(np.diff(d) >= -1e-12)
+    top = sols("--near", *near, "--all-copies", "--max", 3)
+    assert len(top) == 3 and np.allclose(top[0], near, atol=1e-9)
+    assert np.all(np.diff(np.linalg.norm(top - near, axis=1)) >= -1e-12)
+    rc, out, err = run("ik", "ur5", "--matrix", T, "--near", 0, 0)
+    assert rc == 2 and "6 joint values" in err
+    rc, out, err = run("ik", "ur5", "--matrix", T, "--max", 0)
+    assert rc == 2 and "positive integer" in err
+    # a PUMA pose whose every solution has a joint outside its limits: exit 1, the joints named
+    puma = robots.get("puma560")
+    rng = np.random.default_rng(4)
+    while True:
+        Tq = puma.fk(rng.uniform(-np.pi, np.pi, 6))
+        if len(ik.solve(puma, Tq)) == 0 and len(ik.solve(puma, Tq, limits=False)):
+            break
+    np.savetxt(tmp_path / "out.txt", Tq)
+    rc, _, err = run("ik", "puma560", "--matrix", tmp_path / "out.txt")
+    assert rc == 1 and "none inside them: joint" in err and len(err.strip().splitlines()) == 1
+
+
 def test_ik_from_a_urdf(tmp_path):
     urdf = tmp_path / "arm.urdf"
     urdf.write_text("""<robot name="arm">

@@ -237,11 +237,12 @@ def test_solution_count_equals_homotopy_on_the_same_equations():
 
 
 def test_closed_form_arms_go_through_the_closed_form_solver():
+    """general_6r is solve(limits=False): the closed form for arms that have one (the elimination
+    itself, with a regular grouping of their joints, is checked against it in test_special_6r)."""
     rng = np.random.default_rng(8)
     for name in ("puma560", "kuka_kr16", "ur5"):
         chain = robots.get(name)
-        with pytest.raises(ValueError, match="degenerate"):
-            ik.General6R(chain)
+        assert ik.General6R(chain).roles[5] in range(6)
         for _ in range(5):
             T = chain.fk(rng.uniform(-np.pi, np.pi, 6))
             np.testing.assert_array_equal(ik.general_6r(chain, T), ik.solve(chain, T, limits=False))
@@ -315,11 +316,10 @@ def test_theta3_at_the_half_angle_singularity():
 
 def test_arms_near_a_closed_form_family():
     """A PUMA 560 with its DH parameters perturbed by 1e-2 ... 1e-8 (a calibrated arm: wrist axes
-    that nearly meet, shoulder axes nearly parallel) has no family to 1e-9; the elimination is close
-    to degenerate there, so the family's closed form on the perturbed chain (Newton-polished) runs
-    too. Every solution verified; the generating q found in at least 98% of the poses at every
-    size (the rest: branches that Newton does not bring back from the nominal geometry, near
-    singular configurations)."""
+    that nearly meet, shoulder axes nearly parallel) has no family to 1e-9; the groupings of the
+    elimination that degenerate on the PUMA are ill-conditioned there, and the best-conditioned
+    one is used. Every solution verified; the generating q found in every pose (the larger sweep
+    is test_special_6r.test_calibrated_arms_complete)."""
     t = robots.dh_table("puma560")
     rng = np.random.default_rng(14)
     for eps in (1e-2, 1e-3, 1e-4, 1e-6, 1e-8):
@@ -338,7 +338,7 @@ def test_arms_near_a_closed_form_family():
                 verify(chain, sols, T, reach)
                 hits += found(sols, q)
                 total += 1
-        assert hits >= 0.98 * total, (eps, hits, total)
+        assert hits == total, (eps, hits, total)
 
 
 def test_units_do_not_matter():

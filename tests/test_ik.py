@@ -265,7 +265,7 @@ def check_arm(name, chain, reach, rng, n_poses, stat_key=None):
 
     # limits=True on a subset: inside the limits, FK-verified, q itself present, all 2 pi copies
     m = min(N_LIMITS, n_poses)
-    S_l, idx_l = solver.solve_batch(T[:m], 0, True)
+    S_l, idx_l = solver.solve_batch(T[:m], 0, True, True)
     counts_l = np.bincount(idx_l, minlength=m)
     assert counts_l.max() <= solver.max_solutions(True)
     pe, re = pose_errors(chain, S_l, T[idx_l])
@@ -281,7 +281,7 @@ def check_arm(name, chain, reach, rng, n_poses, stat_key=None):
     assert np.array_equal(idx1, idx[idx < k]) and np.allclose(S1, S[idx < k], rtol=0, atol=1e-14)
     for limits, (Sb, ib) in ((False, (S, idx)), (True, (S_l, idx_l))):
         for i in range(k):
-            sols, flags = solver.solve(T[i], None, limits)
+            sols, flags = solver.solve(T[i], None, limits, True)
             assert flags.shape == (len(sols),) and flags.dtype == np.uint8
             mine = Sb[ib == i]
             ok, err = same_sets(sols[None], np.ones((1, len(sols)), bool), mine[None],
@@ -745,7 +745,7 @@ def test_aydin_kucuk_papers_formulas(name, paper, dims):
     assert len(bad) == 0, (f"{len(bad)} targets where ik.solve differs from the paper (max {err:.2e}), e.g. q = "
                            f"{Q[bad[0]]}: solver {Ps[bad[0]][ms[bad[0]]]}, paper {P[bad[0]][mask[bad[0]]]}")
     # limits=True: the paper's set wrapped into the limits with all 2 pi copies
-    S_l, idx_l = ik.solve_batch(chain, T, limits=True)
+    S_l, idx_l = ik.solve_batch(chain, T, limits=True, all_copies=True)
     check_limit_copies(chain, P, mask, S_l, idx_l, tol=tol[idx_l])
     _stat(f"{name} vs paper", 0.0, 0.0, err)
 
@@ -1026,7 +1026,7 @@ def test_ur5_every_copy_inside_limits():
     m = 100
     T = chain.fk_batch(random_q(chain, rng, m))
     S, idx = ik.solve_batch(chain, T, limits=False)
-    S_l, idx_l = ik.solve_batch(chain, T, limits=True)
+    S_l, idx_l = ik.solve_batch(chain, T, limits=True, all_copies=True)
     assert np.array_equal(np.bincount(idx_l, minlength=m), 64 * np.bincount(idx, minlength=m))
     P, mask, _ = padded(S, idx, m)
     check_limit_copies(chain, P, mask, S_l, idx_l)
@@ -1040,10 +1040,10 @@ def test_batch_rows_packed_for_any_thread_count():
     for chain, limits in ((robots.get("puma560"), False), (robots.get("ur5"), True)):
         solver = ik.Solver(chain)
         T = chain.fk_batch(random_q(chain, rng, 13))
-        expected = [solver.solve(T[i], None, limits)[0] for i in range(len(T))]
+        expected = [solver.solve(T[i], None, limits, True)[0] for i in range(len(T))]
         for m in (0, 1, 5, 13):
             for threads in (1, 2, 3, 7, 20):
-                S, idx = solver.solve_batch(T[:m], threads, limits)
+                S, idx = solver.solve_batch(T[:m], threads, limits, True)
                 assert S.shape == (len(idx), 6) and S.dtype == np.float64 and idx.dtype == np.intp
                 assert np.array_equal(idx, np.repeat(np.arange(m), [len(e) for e in expected[:m]]))
                 for i in range(m):
@@ -1058,8 +1058,8 @@ def test_sorted_by_distance_to_q_ref():
             T = chain.fk(random_q(chain, rng, 1)[0])
             q_ref = random_q(chain, rng, 1)[0]
             for limits in (False, True):
-                sols, flags = solver.solve(T, q_ref, limits)
-                unsorted = solver.solve(T, None, limits)[0]
+                sols, flags = solver.solve(T, q_ref, limits, True)
+                unsorted = solver.solve(T, None, limits, True)[0]
                 ok, _ = same_sets(sols[None], np.ones((1, len(sols)), bool), unsorted[None],
                                   np.ones((1, len(unsorted)), bool), np.zeros(6, bool), 1e-9)
                 assert ok[0], f"{name}: q_ref changed the solution set"
@@ -1170,7 +1170,7 @@ def test_bad_input():
 def test_general_6r_has_no_closed_form_and_goes_to_the_elimination():
     """No closed-form family: ik.solve / solve_batch / Solver use the general 6R elimination (the
     same solutions as ik.general_6r, with joint limits applied); a chain with neither is refused
-    with a message naming the family and why the general solver does not apply."""
+    with a message saying why: a prismatic joint and no closed-form family."""
     chain = robots.get("general_6r")
     assert ik.classify(chain).family == "none"
     rng = np.random.default_rng(31)
@@ -1190,7 +1190,7 @@ def test_general_6r_has_no_closed_form_and_goes_to_the_elimination():
     with pytest.raises(ValueError) as info:
         ik.Solver(bad)
     msg = str(info.value).lower()
-    assert "none" in msg and "general 6r" in msg and "revolute" in msg, msg
+    assert "no closed-form family" in msg and "prismatic" in msg and "revolute" in msg and "general" in msg, msg
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1237,7 +1237,7 @@ def test_half_infinite_and_wide_limits():
     wide = Chain.from_dh(dh.a, dh.alpha, dh.d, dh.theta_offset, dh.joint_types,
                          lower=[-10 * np.pi] + [-np.pi] * 5, upper=[10 * np.pi] + [np.pi] * 5)
     base = ik.solve(wide, wide.fk(q), limits=False)
-    sols = ik.solve(wide, wide.fk(q))
+    sols = ik.solve(wide, wide.fk(q), all_copies=True)
     assert len(sols) == 10 * len(base)   # 10 copies of any angle inside a 10-turn range (none at a bound)
     assert np.all(np.abs(sols[:, 0]) <= 10 * np.pi)
 

@@ -41,36 +41,49 @@ ClosedFormIK make_solver(const Chain& c) {
 /// Rows kept on the stack (single pose) or per pose (batch) before falling back to the heap.
 constexpr int kFewRows = 64;
 
-py::tuple solve_one(const ClosedFormIK& s, py::handle T, py::object q_ref, bool limits) {
+ik::SolveOptions solve_options(bool limits, bool all_copies, int max_solutions) {
+  if (max_solutions < 0) throw py::value_error("max_solutions must be >= 0 (0: no cap), got " + std::to_string(max_solutions));
+  ik::SolveOptions opt;
+  opt.limits = limits, opt.all_copies = all_copies, opt.max_solutions = max_solutions;
+  return opt;
+}
+
+py::tuple solve_one(const ClosedFormIK& s, py::handle T, py::object q_ref, bool limits, bool all_copies,
+                    int max_solutions, bool free_intervals) {
   const Mat4 Tm = ik_pose(as_pose(T, "T", kPoseTol));
   Eigen::VectorXd ref;
-  ik::SolveOptions opt;
-  opt.limits = limits;
+  ik::SolveOptions opt = solve_options(limits, all_copies, max_solutions);
   if (!q_ref.is_none()) {
     ref = as_vector(q_ref, "q_ref", 6);
     opt.q_ref = ref.data();
   }
-  double few[6 * kFewRows];
+  double few[6 * kFewRows], few_free[2 * kFewRows];
   std::uint8_t few_flags[kFewRows];
-  std::vector<double> many;
+  std::vector<double> many, many_free;
   std::vector<std::uint8_t> many_flags;
-  double* buf = few;
+  double *buf = few, *fr = few_free;
   std::uint8_t* flags = few_flags;
-  int k = s.solve(Tm, buf, kFewRows, opt, flags);
+  int k = s.solve(Tm, buf, kFewRows, opt, flags, fr);
   if (k > kFewRows) {  // many joint-limit copies: solve again into a buffer of the right size
     many.resize(6 * static_cast<size_t>(k));
-    many_flags.resize(k);
-    buf = many.data(), flags = many_flags.data();
-    k = s.solve(Tm, buf, k, opt, flags);
+    many_flags.resize(k), many_free.resize(2 * static_cast<size_t>(k));
+    buf = many.data(), flags = many_flags.data(), fr = many_free.data();
+    k = s.solve(Tm, buf, k, opt, flags, fr);
   }
   py::array_t<double> out = new_array<double>({k, 6});
   std::copy(buf, buf + 6 * k, out.mutable_data());
   py::array_t<std::uint8_t> fl = new_array<std::uint8_t>({k});
   std::copy(flags, flags + k, fl.mutable_data());
-  return py::make_tuple(out, fl);
+  if (!free_intervals) return py::make_tuple(out, fl);
+  py::array_t<double> fi = new_array<double>({k, 2});
+  std::copy(fr, fr + 2 * k, fi.mutable_data());
+  return py::make_tuple(out, fl, fi);
 }
 
-py::tuple solve_many(const ClosedFormIK& s, py::handle Ts, int num_threads, bool limits) {
+py::tuple solve_many(const ClosedFormIK& s, py::handle Ts, int num_threads, bool limits, bool all_copies,
+                     int max_solutions) {
+  if (num_threads < 0) throw py::value_error("num_threads must be >= 0 (0: all cores), got " + std::to_string(num_threads));
+  const ik::SolveOptions opt = solve_options(limits, all_copies, max_solutions);
   const Array A = checked(Ts, "Ts", {-1, 4, 4});
   const py::ssize_t m = A.shape(0);
   using RowMat4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
@@ -85,11 +98,11 @@ py::tuple solve_many(const ClosedFormIK& s, py::handle Ts, int num_threads, bool
   // fresh buffer costs its page faults), and the result is a view of its first rows unless most
   // of them are unused. With more than P solutions for a pose (joint-limit copies), the batch is
   // solved again into the exact size.
-  const py::ssize_t P = std::min(s.max_solutions(limits), kFewRows);
+  int bound = s.max_solutions(limits, all_copies);
+  if (max_solutions > 0) bound = std::min(bound, max_solutions);
+  const py::ssize_t P = std::min(bound, kFewRows);
   py::array_t<double> out = new_array<double>({m * P, 6});
   std::vector<int> counts(m);
-  ik::SolveOptions opt;
-  opt.limits = limits;
   long total;
   {
     py::gil_scoped_release release;
@@ -128,20 +141,37 @@ void bind_ik(py::module_& m) {
         "The closed-form IK family of a chain (axes parallel / intersecting to 1e-9).");
 
   py::class_<ik::General6R>(m, "General6R", "General 6R inverse kinematics by Raghavan–Roth elimination.")
-      .def(py::init([](const Chain& c, const std::string& method) {
+      .def(py::init([](const Chain& c, const std::string& method, py::object eliminate) {
              ik::General6RMethod m;
              if (method == "determinant") m = ik::General6RMethod::Determinant;
              else if (method == "eigenvalues") m = ik::General6RMethod::Eigenvalues;
              else throw py::value_error("General6R: method must be 'determinant' or 'eigenvalues', got '" + method + "'");
              try {
-               return ik::General6R(c, m);
+               if (eliminate.is_none()) return ik::General6R(c, m);
+               const int joint = py::cast<int>(eliminate);
+               for (int i = 0; i < ik::General6R::kVariants; ++i) {
+                 int roles[6];
+                 ik::General6R::variant_at(i).roles(roles);
+                 if (roles[5] == joint) return ik::General6R(c, ik::General6R::variant_at(i), m);
+               }
+               throw py::value_error("General6R: eliminate must be a joint index 0 … 5, got " + std::to_string(joint));
              } catch (const std::invalid_argument& e) {
                throw py::value_error(e.what());
              }
            }),
-           arg("chain"), arg("method") = "determinant",
+           arg("chain"), arg("method") = "determinant", arg("eliminate") = py::none(),
            "method: 'determinant' (det M(θ3) as a degree-8 trigonometric polynomial, roots on the circle) or "
-           "'eigenvalues' (the 24 × 24 companion / QZ eigenproblem of M(x3)).")
+           "'eigenvalues' (the 24 × 24 companion / QZ eigenproblem of M(x3)). eliminate: the joint (0-based) "
+           "whose angle the grouping eliminates (None: the first regular grouping, joint 5 first).")
+      .def_property_readonly(
+          "roles",
+          [](const ik::General6R& g) {
+            int r[6];
+            g.variant().roles(r);
+            return py::make_tuple(r[0], r[1], r[2], r[3], r[4], r[5]);
+          },
+          "The chain's joints (0-based) in the roles θ1 … θ6 of the elimination: θ3 from the determinant, "
+          "θ4, θ5 from its null vector, θ1, θ2 from the linear solve, θ6 eliminated.")
       .def_property_readonly("method", [](const ik::General6R& g) {
         return g.method() == ik::General6RMethod::Determinant ? "determinant" : "eigenvalues";
       })
@@ -164,10 +194,13 @@ solve(T) returns (solutions (k, 6), flags (k,)); solve_batch(Ts) returns (soluti
 pose_index (K,)) computed in C++ threads with the GIL released.)doc")
       .def(py::init(&make_solver), arg("chain"))
       .def_property_readonly("classification", &ClosedFormIK::classification)
-      .def("max_solutions", &ClosedFormIK::max_solutions, arg("limits") = true,
+      .def("max_solutions", &ClosedFormIK::max_solutions, arg("limits") = true, arg("all_copies") = true,
            "Upper bound of the number of solutions of one pose.")
-      .def("solve", &solve_one, arg("T"), arg("q_ref") = py::none(), arg("limits") = true)
-      .def("solve_batch", &solve_many, arg("Ts"), arg("num_threads") = 0, arg("limits") = true);
+      .def("solve", &solve_one, arg("T"), arg("q_ref") = py::none(), arg("limits") = true, arg("all_copies") = false,
+           arg("max_solutions") = 0, arg("free_intervals") = false,
+           "(solutions (k, 6), flags (k,)[, free intervals (k, 2) of θ4 for wrist-singular rows, NaN else])")
+      .def("solve_batch", &solve_many, arg("Ts"), arg("num_threads") = 0, arg("limits") = true,
+           arg("all_copies") = false, arg("max_solutions") = 0);
 }
 
 }  // namespace screwkit::bind

@@ -7,6 +7,7 @@
     screwkit fk ROBOT q1 ... qn [--json]             # the end-effector pose
     screwkit ik ROBOT --pose x y z roll pitch yaw    # every inverse-kinematics solution
     screwkit ik ROBOT --matrix FILE [--json]         # FILE: a 4x4 pose (text or .npy)
+        [--near q1 ... qn] [--all-copies] [--no-limits] [--max N]
 
 ROBOT is a catalogue name or a URDF file with ``--base`` and ``--tip`` links (read through Drake).
 Angles are radians; roll-pitch-yaw is R = Rz(yaw) Ry(pitch) Rx(roll). Exit codes: 0 success, 1
@@ -151,19 +152,27 @@ def cmd_ik(args) -> int:
 
     chain = _chain(args)
     T = _pose(args)
+    if args.near is not None and len(args.near) != chain.dof:
+        raise UsageError(f"--near takes {chain.dof} joint values for {chain.name or args.robot}; got {len(args.near)}")
+    near = None if args.near is None else np.asarray(args.near, float)
+    if near is not None and not np.all(np.isfinite(near)):
+        raise UsageError("--near values must be finite numbers")
     try:
-        sols = ik.solve(chain, T)
-    except ValueError as exc:   # not a rigid transform, or a chain neither family nor 6R
+        sols, why = ik.solve(chain, T, q_ref=near, limits=not args.no_limits, all_copies=args.all_copies,
+                             max_solutions=args.max, explain=True)
+    except ValueError as exc:   # not a rigid transform, or a chain that cannot be solved
         raise UsageError(str(exc).splitlines()[0]) from exc
     errors = [float(np.abs(chain.fk(q) - T).max()) for q in sols]
     if args.json:
-        print(json.dumps({"solutions": np.asarray(sols).tolist(), "fk_error": errors}))
+        print(json.dumps({"solutions": np.asarray(sols).tolist(), "fk_error": errors, "status": why.status,
+                          "message": why.message}))
     else:
-        _print(args, f"{len(sols)} solution(s) for {chain.name or args.robot}")
+        _print(args, f"{len(sols)} solution(s) for {chain.name or args.robot}"
+               + (f", nearest first to {np.round(near, 6).tolist()}" if near is not None else ""))
         for k, (q, e) in enumerate(zip(sols, errors)):
             _print(args, f"{k + 1:3d}  " + " ".join(f"{v: .6f}" for v in q) + f"   |fk - T| {e:.1e}")
     if not len(sols):
-        raise Failure("the pose is unreachable (no solution within the joint limits)")
+        raise Failure(why.message)
     return 0
 
 
@@ -314,6 +323,11 @@ def parser() -> argparse.ArgumentParser:
     robot_args(p)
     p.add_argument("--pose", type=float, nargs=6, metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"))
     p.add_argument("--matrix", help="a file with the 4x4 pose (whitespace text, or .npy)")
+    p.add_argument("--near", type=float, nargs="+", metavar="Q",
+                   help="joint values: solutions sorted by distance to them, free angles and 2 pi copies chosen near them")
+    p.add_argument("--all-copies", action="store_true", help="every 2 pi copy inside the joint limits (default: one per branch)")
+    p.add_argument("--no-limits", action="store_true", help="ignore the joint limits (angles in (-pi, pi])")
+    p.add_argument("--max", type=_positive, metavar="N", help="print at most N solutions (with --near, the nearest)")
     p.set_defaults(run=cmd_ik)
     return ap
 

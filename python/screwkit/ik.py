@@ -17,27 +17,39 @@ is classified with ``reversed = True`` and solved through its reversed chain (jo
 T⁻¹. Geometry within the 1e-9 tolerance of a family but not exactly in it is solved with every
 branch Newton-refined on the actual chain.
 
+A 6R chain with no closed-form family (special axes as in the Kinova Jaco 2 and Gen3 lite, xArm6,
+FANUC CRX, Yaskawa HC10, ROKAE xMate; a calibrated arm near a family; a general geometry) is
+solved by the general 6R elimination (``General6R``), with the best-conditioned grouping of its
+joints. Only chains that cannot have isolated solutions (fewer than 6 independent motions, e.g.
+coaxial axes), that do not have 6 joints, or that have prismatic joints and no family raise.
+
 Every returned solution is FK-verified: position within 1e-10 of the arm's reach, rotation within
-1e-10 rad. With ``limits=True`` revolute angles are wrapped into the chain's limits and every 2π
-copy inside them is returned (a revolute joint with infinite limits is wrapped to (−π, π]); with
-``limits=False`` all revolute angles are in (−π, π]. An unreachable pose gives a (0, 6) array.
-Singular poses: at θ5 = 0 (wrist axes 4 and 6 aligned) one representative per branch is returned
-with θ4 taken from ``q_ref`` (else 0); with the wrist centre on the first axis, q1 is taken from
-``q_ref`` (else 0); double roots (arm stretched) are returned once.
+1e-10 rad. With ``limits=True`` revolute angles are wrapped into the chain's limits: each branch
+once, every joint in the 2π copy nearest ``q_ref`` (else nearest the middle of its limits), or with
+``all_copies=True`` every 2π copy inside them (a revolute joint with infinite limits is wrapped to
+(−π, π]); with ``limits=False`` all revolute angles are in (−π, π]. ``max_solutions`` caps the
+rows (with ``q_ref``, the nearest are kept). An unreachable or non-finite result is a (0, 6)
+array; ``explain=True`` also returns a :class:`Diagnosis` that says why.
+Singular poses: at θ5 = 0 or π (wrist axes 4 and 6 aligned) one representative per branch is
+returned, moved along the branch's self-motion (θ4 + δ, θ6 ∓ δ) so that every joint is inside its
+limits when one can be: θ4 nearest ``q_ref`` (else the middle of the feasible interval, which
+``explain=True`` reports); with the wrist centre on the first axis, q1 is taken from ``q_ref``
+(else 0); double roots (arm stretched) are returned once.
 
 Poses must be rigid transforms whose rotation is orthonormal to 1e-6; else ValueError.
 """
 
 from __future__ import annotations
 
-from typing import Optional, Tuple
+from dataclasses import dataclass, field
+from typing import Dict, Optional, Tuple
 
 import numpy as np
 
 from ._core import Chain
 from ._core.ik import Classification, General6R, Solver, classify
 
-__all__ = ["Classification", "General6R", "Solver", "classify", "general_6r", "solve", "solve_batch"]
+__all__ = ["Classification", "Diagnosis", "General6R", "Solver", "classify", "general_6r", "solve", "solve_batch"]
 
 
 def _solver(chain: Chain) -> Solver:
@@ -49,22 +61,86 @@ def _solver(chain: Chain) -> Solver:
     return solver
 
 
-def solve(chain: Chain, T, q_ref=None, limits: bool = True, return_flags: bool = False):
+@dataclass(frozen=True)
+class Diagnosis:
+    """Why ``solve`` returned what it did.
+
+    ``status``: ``'solved'``, ``'unreachable'`` (no solution even without joint limits) or
+    ``'outside_limits'`` (solutions exist, none with every joint inside its limits);
+    ``message``: the same in words; ``blocking``: for ``'outside_limits'``, how many of the
+    unlimited solutions have joint j (0-based) outside its limits, {j: count};
+    ``free_joint`` and ``free_intervals``: for the returned rows flagged wrist-singular, the joint
+    (0-based) that is free there and its interval (k, 2) over which the row, moved along its
+    self-motion, keeps every joint inside the limits (NaN for the other rows)."""
+
+    status: str
+    message: str
+    blocking: Dict[int, int] = field(default_factory=dict)
+    free_joint: Optional[int] = None
+    free_intervals: Optional[np.ndarray] = None
+
+
+def _inside(chain: Chain, q: np.ndarray, j: int) -> bool:
+    lo, hi = chain.lower[j], chain.upper[j]
+    if chain.joint_types[j] == "P":
+        return lo - 1e-12 <= q[j] <= hi + 1e-12
+    k = np.ceil((lo - 1e-12 - q[j]) / (2 * np.pi))
+    return bool(q[j] + 2 * np.pi * k <= hi + 1e-12)
+
+
+def _diagnose(chain: Chain, solver: Solver, T, sols, free, limits: bool) -> Diagnosis:
+    reversed_family = solver.classification.reversed
+    free_joint = 2 if reversed_family else 3
+    if len(sols):
+        return Diagnosis("solved", f"{len(sols)} solution(s)", {}, free_joint, free)
+    unlimited = solver.solve(T, None, False)[0] if limits else sols
+    if len(unlimited) == 0:
+        return Diagnosis("unreachable", "the pose is unreachable: no solution even without joint limits",
+                         {}, free_joint, free)
+    blocking: Dict[int, int] = {}
+    for q in unlimited:
+        for j in range(chain.dof):
+            if not _inside(chain, q, j):
+                blocking[j] = blocking.get(j, 0) + 1
+    joints = ", ".join(f"joint {j} ({c} of {len(unlimited)})" for j, c in sorted(blocking.items()))
+    return Diagnosis("outside_limits", f"{len(unlimited)} solution(s) without joint limits, none inside them: "
+                     f"{joints or 'at a singular wrist, no representative inside the limits'}",
+                     blocking, free_joint, free)
+
+
+def solve(chain: Chain, T, q_ref=None, limits: bool = True, return_flags: bool = False, all_copies: bool = False,
+          max_solutions: Optional[int] = None, explain: bool = False):
     """All inverse-kinematics solutions of ``chain`` for the pose ``T`` (4, 4).
 
     Returns an array (k, 6), sorted by distance to ``q_ref`` when it is given; with
-    ``return_flags`` also (k,) uint8 flags (1: wrist singular, 2: wrist centre on axis 1).
-    A 6R chain with no closed-form family is solved by the general 6R elimination (see
-    ``general_6r``). Raises ValueError for bad input, or when the chain has neither."""
-    sols, flags = _solver(chain).solve(T, q_ref, limits)
-    return (sols, flags) if return_flags else sols
+    ``return_flags`` also (k,) uint8 flags (1: wrist singular, 2: wrist centre on axis 1); with
+    ``explain`` also a :class:`Diagnosis` (last). ``all_copies``: every 2π copy inside the limits
+    (default: each branch once); ``max_solutions``: at most this many rows. Raises ValueError for
+    bad input, or for a chain that cannot be solved (naming why)."""
+    solver = _solver(chain)
+    sols, flags, free = solver.solve(T, q_ref, limits, all_copies, _cap(max_solutions), True)
+    out = (sols, flags) if return_flags else (sols,)
+    if explain:
+        out += (_diagnose(chain, solver, T, sols, free, limits),)
+    return out if len(out) > 1 else sols
 
 
-def solve_batch(chain: Chain, Ts, num_threads: int = 0, limits: bool = True) -> Tuple[np.ndarray, np.ndarray]:
-    """Solutions for many poses Ts (m, 4, 4) in C++ threads (GIL released; 0 = all cores).
+def _cap(max_solutions: Optional[int]) -> int:
+    if max_solutions is None:
+        return 0
+    if int(max_solutions) != max_solutions or max_solutions < 1:
+        raise ValueError(f"max_solutions must be a positive integer or None, got {max_solutions!r}")
+    return int(max_solutions)
 
-    Returns (solutions (K, 6), pose_index (K,)): row i solves Ts[pose_index[i]]."""
-    return _solver(chain).solve_batch(Ts, num_threads, limits)
+
+def solve_batch(chain: Chain, Ts, num_threads: int = 0, limits: bool = True, all_copies: bool = False,
+                max_solutions: Optional[int] = None) -> Tuple[np.ndarray, np.ndarray]:
+    """Solutions for many poses Ts (m, 4, 4) in C++ threads (GIL released; 0 = all cores, and at
+    most as many as the machine has; a thread that cannot start leaves its poses to the others).
+
+    Returns (solutions (K, 6), pose_index (K,)): row i solves Ts[pose_index[i]]. ``all_copies``
+    and ``max_solutions`` (per pose) as in :func:`solve`."""
+    return _solver(chain).solve_batch(Ts, num_threads, limits, all_copies, _cap(max_solutions))
 
 
 def general_6r(chain: Chain, T) -> np.ndarray:
@@ -81,10 +157,13 @@ def general_6r(chain: Chain, T) -> np.ndarray:
     method="eigenvalues")`` always does that). The other joints come from the null vectors,
     B X12 = A X45 and the remaining rotation, and every candidate is Newton-polished on fk.
 
-    Chains with a closed-form family (``classify(chain).family != 'none'``: Pieper arms, parallel
-    axes, the PUMA, UR arms) make the elimination degenerate; they are solved in closed form here.
-    A chain within 1e-2 of a family (a calibrated arm whose wrist axes nearly meet) is solved both
-    ways, the family's closed form Newton-polished on this chain, and the union returned; the
-    elimination alone (which refuses nearly degenerate geometry after a self-check) is
-    ``General6R(chain).solve(T)``. This is ``solve(chain, T, limits=False)``."""
+    That grouping of the joints (theta6 eliminated) degenerates for special axes (intersecting or
+    parallel pairs: a_i = 0, alpha_i = 0 or pi); the loop closure holds as well started at another
+    joint or read from the tool to the base, so six groupings exist, each eliminating a different
+    joint (``General6R(chain, eliminate=j)``, ``General6R.roles``). ``General6R(chain)`` keeps the
+    best conditioned of those that pass a self-check (probe poses give back their angles): one
+    whose theta3 no two solutions share, then the one with the most accurate candidates before the
+    Newton polish. Chains with a closed-form family (``classify(chain).family != 'none'``) are
+    solved in closed form here; every other 6R chain by the elimination. This is
+    ``solve(chain, T, limits=False)``."""
     return solve(chain, T, limits=False)

@@ -6,6 +6,8 @@
 #include <initializer_list>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "screwkit/ik/subproblems.hpp"
 #include "screwkit/lie/quaternion.hpp"
@@ -474,7 +476,7 @@ Classification classify_direct(const Chain& chain, double tol, int* cost) {
   }
   c.name = "none";
   c.detail = "no closed-form family: axes 4, 5, 6 do not meet in a point and no three consecutive axes 2, 3, 4 "
-             "(or 3, 4, 5) are parallel; use the general 6R solver (ik.general_6r, screwkit::ik::General6R)";
+             "(or 3, 4, 5) are parallel; a 6R chain is solved by the general 6R elimination (General6R)";
   return c;
 }
 
@@ -492,23 +494,58 @@ Classification classify(const Chain& chain, double tol) {
   return r;
 }
 
+namespace {
+
+/// Why a chain with no closed-form family has no solver: too few degrees of freedom (the rank of
+/// J_s at random configurations), not 6 joints, prismatic joints, or the elimination's reason.
+std::string not_solvable_reason(const Chain& chain, const std::string& general_why) {
+  const int n = chain.dof();
+  int rank = 0;
+  std::uint64_t state = 0x2545F4914F6CDD1Dull;
+  for (int trial = 0; trial < 4; ++trial) {
+    Eigen::VectorXd q(n);
+    for (int j = 0; j < n; ++j) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      q[j] = (static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0) * M_PI;
+    }
+    const Jacobian J = chain.jacobian_space(q);
+    const Geometry g = geometry(chain);
+    Eigen::MatrixXd Jn = J;
+    Jn.bottomRows<3>() /= g.scale;  // lengths in units of the arm's size
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jn).singularValues();
+    int r = 0;
+    for (int i = 0; i < sv.size(); ++i) r += sv[i] > 1e-9 * sv[0];
+    rank = std::max(rank, r);
+  }
+  if (rank < 6)
+    return "its joints give only " + std::to_string(rank) + " independent end-effector motions (the Jacobian's rank at "
+           "every configuration tried; e.g. coaxial or redundant axes), so a pose has no isolated solutions";
+  if (n != 6) return "inverse kinematics here is for 6-joint chains; this one has " + std::to_string(n);
+  if (!general_why.empty() && general_why.find("revolute") != std::string::npos)
+    return "it has a prismatic joint (" + types_of(chain, 0, 6) + ") and no closed-form family (axes 4, 5, 6 "
+           "meeting, or axes 2, 3, 4 parallel); the general elimination is for 6 revolute joints";
+  return general_why;
+}
+
+}  // namespace
+
 ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), class_(classify(chain, tol)) {
   if (class_.family == Family::None) {
-    std::string why = "it is not a 6R chain";
+    std::string why;
     if (chain.dof() == 6) {
-      // A 6R arm near a family (a calibrated industrial arm: wrist axes that nearly meet) has the
-      // elimination close to degenerate; the family's closed form on this very chain, every branch
-      // Newton-polished on its fk, finds the solutions there. Both run; their union is returned.
-      if (tol < kNearFamilyTol && classify(chain, kNearFamilyTol).family != Family::None) {
-        try {
-          near_ = std::make_shared<const ClosedFormIK>(chain, kNearFamilyTol);
-        } catch (const std::invalid_argument&) {
-        }
-      }
       try {
         general_ = std::make_shared<const General6R>(chain);
       } catch (const std::invalid_argument& e) {
         why = e.what();
+      }
+      // Should every grouping of the elimination be degenerate while a family holds nearly (to
+      // kNearFamilyTol), that family's closed form on this very chain, every branch
+      // Newton-polished on its fk, is the solver.
+      if (!general_ && tol < kNearFamilyTol && classify(chain, kNearFamilyTol).family != Family::None) {
+        try {
+          near_ = std::make_shared<const ClosedFormIK>(chain, kNearFamilyTol);
+        } catch (const std::invalid_argument&) {
+        }
       }
       if (general_ || near_) {
         max_branches_ = 16;
@@ -516,8 +553,7 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
         return;
       }
     }
-    throw std::invalid_argument("no closed-form inverse kinematics for this chain (" + class_.name + "): " +
-                                class_.detail + "; and no general 6R solution: " + why);
+    throw std::invalid_argument("no inverse kinematics for this chain: " + not_solvable_reason(chain, why));
   }
   if (class_.reversed) {  // solve T⁻¹ for the reversed chain
     reversed_ = std::make_shared<const ClosedFormIK>(reversed_chain(chain), tol);
@@ -629,10 +665,10 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
   }
 }
 
-int ClosedFormIK::max_solutions(bool limits) const noexcept {
-  if (reversed_) return reversed_->max_solutions(limits);
+int ClosedFormIK::max_solutions(bool limits, bool all_copies) const noexcept {
+  if (reversed_) return reversed_->max_solutions(limits, all_copies);
   long long n = max_branches_;
-  if (limits)
+  if (limits && all_copies)
     for (int i = 0; i < 6; ++i) n *= copies(i);
   return static_cast<int>(std::min<long long>(n, 1 << 30));
 }
@@ -1036,8 +1072,199 @@ bool ClosedFormIK::verify_and_refine(const Mat4& T, double* q, int fixed) const 
                         : detail::refine_on_fk(chain_, T, q, fixed, scale_, 6, 1e-3);
 }
 
-int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOptions& opt,
-                        std::uint8_t* flags) const {
+namespace {
+
+/// Sorts rows (6 each, with their flags and free intervals when given) by distance to q_ref:
+/// O(k log k), the permutation in a stack buffer for up to 256 rows (the heap beyond).
+void sort_rows(double* out, std::uint8_t* flags, double* free_interval, int k, const double* q_ref) {
+  constexpr int kStack = 256;
+  std::pair<double, int> few[kStack];
+  std::vector<std::pair<double, int>> many;
+  std::pair<double, int>* key = few;
+  if (k > kStack) many.resize(k), key = many.data();
+  for (int r = 0; r < k; ++r) {
+    double s = 0.0;
+    for (int j = 0; j < 6; ++j) s += (out[6 * r + j] - q_ref[j]) * (out[6 * r + j] - q_ref[j]);
+    key[r] = {s, r};
+  }
+  std::stable_sort(key, key + k);
+  // apply the permutation in place, cycle by cycle (row r receives row key[r].second)
+  for (int start = 0; start < k; ++start) {
+    if (key[start].second < 0) continue;
+    double row[6], fi[2];
+    std::uint8_t fl = flags ? flags[start] : 0;
+    std::copy(out + 6 * start, out + 6 * start + 6, row);
+    if (free_interval) fi[0] = free_interval[2 * start], fi[1] = free_interval[2 * start + 1];
+    int r = start;
+    while (true) {
+      const int from = key[r].second;
+      key[r].second = -1;
+      if (from == start) {
+        std::copy(row, row + 6, out + 6 * r);
+        if (flags) flags[r] = fl;
+        if (free_interval) free_interval[2 * r] = fi[0], free_interval[2 * r + 1] = fi[1];
+        break;
+      }
+      std::copy(out + 6 * from, out + 6 * from + 6, out + 6 * r);
+      if (flags) flags[r] = flags[from];
+      if (free_interval) free_interval[2 * r] = free_interval[2 * from], free_interval[2 * r + 1] = free_interval[2 * from + 1];
+      r = from;
+    }
+  }
+}
+
+/// The δ (mod 2π) with q + s δ inside [lo, hi] for some 2π copy: the arc [a, a + len] (len ≥ 2π: all δ).
+struct Arc {
+  double a, len;
+};
+
+Arc arc_of(double q, double s, double lo, double hi) noexcept {
+  if (!(hi - lo < kTwoPi)) return {0.0, HUGE_VAL};
+  return s > 0.0 ? Arc{lo - q, hi - lo} : Arc{q - hi, hi - lo};
+}
+
+/// The pieces (≤ 2) of the intersection of two arcs, as [lo, hi] ranges of δ (lo in A's turn).
+int intersect_arcs(const Arc& A, const Arc& B, double (*piece)[2]) noexcept {
+  if (!(A.len < kTwoPi) || !(B.len < kTwoPi)) {
+    const Arc& C = A.len < kTwoPi ? A : B;
+    piece[0][0] = C.a, piece[0][1] = C.a + std::min(C.len, HUGE_VAL);
+    return 1;
+  }
+  const double b = B.a - A.a - kTwoPi * std::floor((B.a - A.a) / kTwoPi);  // in [0, 2π)
+  int n = 0;
+  for (const double start : {b - kTwoPi, b}) {
+    const double lo = std::max(0.0, start), hi = std::min(A.len, start + B.len);
+    if (lo <= hi) piece[n][0] = A.a + lo, piece[n][1] = A.a + hi, ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+bool ClosedFormIK::wrist_within_limits(const Mat4& T, double* q, bool keep, double* free) const {
+  // At a singular wrist the current axes of joints 4 and 6 are one line, S4 = σ S6, so
+  // q + δ (e4 − σ e6) is a motion of the arm that keeps the pose (e^{δ S4} e^{−σδ S6} = I, and S6
+  // stays put under the rotation about its own line). δ is chosen so that joints 4 and 6 are both
+  // inside their limits: δ = 0 when it is so (keep: θ4 came from q_ref), else the nearest such δ;
+  // without q_ref the middle of the feasible arc. `free` gets θ4's range on that arc.
+  const Eigen::Map<const Eigen::Matrix<double, 6, 1>> qv(q);
+  const Jacobian J = chain_.jacobian_space(qv);
+  const Vec3 w4 = J.col(3).head<3>(), w6 = J.col(5).head<3>();
+  const double sigma = w4.dot(w6) > 0.0 ? 1.0 : -1.0;
+  if ((w4 - sigma * w6).norm() > 1e-9 || (J.col(3).tail<3>() - sigma * J.col(5).tail<3>()).norm() > 1e-9 * scale_)
+    return true;  // only nearly singular: the representative as it is (its joints are not free)
+  const Arc a4 = arc_of(q[3], 1.0, chain_.lower()[3], chain_.upper()[3]);
+  const Arc a6 = arc_of(q[5], -sigma, chain_.lower()[5], chain_.upper()[5]);
+  double piece[2][2];
+  const int np = intersect_arcs(a4, a6, piece);
+  if (np == 0) return false;
+  if (!(a4.len < kTwoPi) && !(a6.len < kTwoPi)) return true;  // no limit binds: θ4 as chosen
+  double delta = 0.0, best = HUGE_VAL;
+  int chosen = 0;
+  for (int k = 0; k < np; ++k) {
+    // the piece's δ nearest 0 (mod 2π), or its middle
+    const double lo = piece[k][0], hi = piece[k][1];
+    double d, cost;
+    if (keep) {
+      cost = HUGE_VAL, d = 0.0;
+      for (double m = std::floor(lo / kTwoPi); m <= std::floor(lo / kTwoPi) + 1.0; m += 1.0) {
+        const double z = kTwoPi * m, c = std::clamp(z, lo, hi);  // 0's copy z, or the end nearest it
+        if (std::abs(c - z) < cost) cost = std::abs(c - z), d = c;
+      }
+    } else {
+      d = 0.5 * (lo + hi);
+      cost = -(hi - lo);  // the longest piece
+    }
+    if (cost < best) best = cost, delta = d, chosen = k;
+  }
+  double moved[6];
+  std::copy(q, q + 6, moved);
+  moved[3] += delta, moved[5] -= sigma * delta;
+  if (!detail::refine_on_fk(chain_, T, moved, 3, scale_, 3, 1e-6)) return true;  // rounding aside, exact
+  std::copy(moved, moved + 6, q);
+  free[0] = q[3] - (delta - piece[chosen][0]), free[1] = q[3] + (piece[chosen][1] - delta);
+  return true;
+}
+
+bool ClosedFormIK::inside_limits(const double* q, std::uint8_t flags) const {
+  for (int j = 0; j < 6; ++j) {
+    if ((flags & kWristSingular) && (j == 3 || j == 5)) continue;
+    const double lo = chain_.lower()[j], hi = chain_.upper()[j];
+    if (ax_[j].type != JointType::Revolute) {
+      if (!(q[j] >= lo - 1e-12 * scale_ && q[j] <= hi + 1e-12 * scale_)) return false;
+    } else if (hi - lo < kTwoPi && !(q[j] + kTwoPi * std::ceil((lo - 1e-12 - q[j]) / kTwoPi) <= hi + 1e-12)) {
+      return false;
+    }
+  }
+  if (!(flags & kWristSingular)) return true;
+  double piece[2][2];  // θ4 and θ6 move together (see wrist_within_limits): either sign of σ
+  for (double sigma : {1.0, -1.0})
+    if (intersect_arcs(arc_of(q[3], 1.0, chain_.lower()[3], chain_.upper()[3]),
+                       arc_of(q[5], -sigma, chain_.lower()[5], chain_.upper()[5]), piece) > 0)
+      return true;
+  return false;
+}
+
+void ClosedFormIK::position_within_limits(const Mat4& T, int i, int nraw, const double* q_free, Raw* raw) const {
+  // The wrist centre on joint 1's axis: q1 is free (the other joints follow it), and the solver
+  // took q_ref's (else 0). Where that row has a joint outside the limits, q1 is moved: the branch
+  // is re-solved on a 5° grid of q1, the feasible arcs' ends bisected, and q1 taken nearest
+  // q_ref's, else in the middle of the widest arc.
+  if (ax_[0].type != JointType::Revolute) return;
+  double ref[6] = {0, 0, 0, 0, 0, 0};
+  if (q_free) std::copy(q_free, q_free + 6, ref);
+  auto row_at = [&](double q1, Raw* r) {
+    ref[0] = q1;
+    Raw tmp[2 * kMaxBranches];
+    const int k = (class_.family == Family::SphericalWrist) ? solve_spherical(T, ref, tmp) : solve_parallel(T, ref, tmp);
+    if (k != nraw || !(tmp[i].flags & kPositionSingular)) return false;
+    *r = tmp[i];
+    return inside_limits(r->q, r->flags);
+  };
+  Raw r;
+  if (inside_limits(raw[i].q, raw[i].flags) && (q_free || !std::isfinite(chain_.upper()[0] - chain_.lower()[0]) ||
+                                                chain_.upper()[0] - chain_.lower()[0] >= kTwoPi))
+    return;  // q_ref's q1 (or 0 with joint 1 unlimited) keeps every joint inside
+  constexpr int N = 72;
+  auto at = [&](int k) { return -M_PI + kTwoPi * k / N; };
+  bool ok[N];
+  int first_bad = -1;
+  for (int k = 0; k < N; ++k) {
+    ok[k] = row_at(at(k), &r);
+    if (!ok[k] && first_bad < 0) first_bad = k;
+  }
+  if (first_bad < 0) return;  // feasible all round: q1 as chosen
+  auto edge = [&](double good, double bad) {  // bisection on feasibility
+    for (int it = 0; it < 14; ++it) {
+      const double mid = 0.5 * (good + bad);
+      (row_at(mid, &r) ? good : bad) = mid;
+    }
+    return good;
+  };
+  const double target = q_free ? q_free[0] : 0.0;
+  double best_q1 = 0.0, best_cost = HUGE_VAL;
+  bool found = false;
+  for (int k = first_bad + 1; k <= first_bad + N; ++k) {  // the runs of feasible grid points, round the circle
+    if (!ok[k % N] || ok[(k - 1) % N]) continue;
+    int e = k;
+    while (ok[(e + 1) % N] && e + 1 < k + N) ++e;
+    const double lo = edge(at(k % N) + kTwoPi * (k / N), at(k % N) + kTwoPi * (k / N) - kTwoPi / N);
+    const double hi = edge(at(e % N) + kTwoPi * (e / N), at(e % N) + kTwoPi * (e / N) + kTwoPi / N);
+    double q1, cost;
+    if (q_free) {
+      const double t = target + kTwoPi * std::round((0.5 * (lo + hi) - target) / kTwoPi);
+      q1 = std::clamp(t, lo, hi), cost = std::abs(q1 - t);
+    } else {
+      q1 = 0.5 * (lo + hi), cost = -(hi - lo);
+    }
+    if (cost < best_cost && row_at(q1, &r)) best_cost = cost, best_q1 = q1, found = true;
+  }
+  if (found && row_at(best_q1, &r)) raw[i] = r;
+}
+
+int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOptions& opt, std::uint8_t* flags,
+                        double* free_interval) const {
+  if (!T.allFinite()) return 0;
   if (reversed_) {
     double ref[6];
     SolveOptions o = opt;
@@ -1045,7 +1272,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       std::reverse_copy(opt.q_ref, opt.q_ref + 6, ref);
       o.q_ref = ref;
     }
-    const int k = reversed_->solve(lie::inverse_se3(T), out, capacity, o, flags);
+    const int k = reversed_->solve(lie::inverse_se3(T), out, capacity, o, flags, free_interval);
     for (int r = 0; r < std::min(k, capacity); ++r) std::reverse(out + 6 * r, out + 6 * r + 6);
     return k;
   }
@@ -1054,31 +1281,32 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
   if (general_ || near_) {  // verified already (Newton-polished on fk to 1e-10)
     double q[6 * kMaxBranches];
     if (general_) {
-      try {
-        nraw = std::min(general_->solve(T, q, kMaxBranches), kMaxBranches);
-      } catch (const std::runtime_error&) {
-        if (!near_) throw;  // an eigenvalue iteration that did not converge: the closed form decides
-        nraw = 0;
-      }
+      nraw = std::min(general_->solve(T, q, kMaxBranches), kMaxBranches);
       for (int i = 0; i < nraw; ++i) {
         std::copy(q + 6 * i, q + 6 * i + 6, raw[i].q);
         raw[i].flags = 0, raw[i].residual = 0.0;
       }
-    }
-    if (near_) {
-      first_near = nraw;
+    } else {
+      first_near = 0;
       SolveOptions o;
       o.limits = false, o.q_ref = opt.q_ref;
       std::uint8_t f[kMaxBranches];
-      const int k = std::min(near_->solve(T, q, kMaxBranches, o, f), kMaxBranches);
-      for (int i = 0; i < k; ++i, ++nraw) {
-        std::copy(q + 6 * i, q + 6 * i + 6, raw[nraw].q);
-        raw[nraw].flags = f[i], raw[nraw].residual = 0.0;  // polished already
+      nraw = std::min(near_->solve(T, q, kMaxBranches, o, f), kMaxBranches);
+      for (int i = 0; i < nraw; ++i) {
+        std::copy(q + 6 * i, q + 6 * i + 6, raw[i].q);
+        raw[i].flags = f[i], raw[i].residual = 0.0;  // polished already
       }
     }
   } else {
-    nraw = (class_.family == Family::SphericalWrist) ? solve_spherical(T, opt.q_ref, raw)
-                                                     : solve_parallel(T, opt.q_ref, raw);
+    // free angles (singular poses) start from q_ref's, wrapped: an angle of 1e10 rad keeps no digits
+    double ref[6];
+    if (opt.q_ref)
+      for (int j = 0; j < 6; ++j) ref[j] = ax_[j].type == JointType::Revolute ? wrap_pi(opt.q_ref[j]) : opt.q_ref[j];
+    const double* q_free = opt.q_ref ? ref : nullptr;
+    nraw = (class_.family == Family::SphericalWrist) ? solve_spherical(T, q_free, raw) : solve_parallel(T, q_free, raw);
+    if (opt.limits)
+      for (int i = 0; i < nraw; ++i)
+        if (raw[i].flags & kPositionSingular) position_within_limits(T, i, nraw, q_free, raw);
   }
   const int n = 6;
   int count = 0;
@@ -1089,7 +1317,9 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     double* q = raw[i].q;
     for (int j = 0; j < n; ++j)  // the solvers' angles are mostly in range already
       if (ax_[j].type == JointType::Revolute && !(q[j] > -M_PI && q[j] <= M_PI)) q[j] = wrap_pi(q[j]);
-    if (raw[i].residual + defect_ > 1e-13) {  // refined on the full forward kinematics, or dropped
+    constexpr std::uint8_t kSingular = kWristSingular | kPositionSingular;
+    // refined on the full forward kinematics, or dropped (singular representatives are checked always)
+    if (raw[i].residual + defect_ > 1e-13 || (raw[i].flags & kSingular)) {
       // a wrist-singular branch keeps θ4; if no solution has that θ4 (the pose is only nearly
       // singular), all joints move
       double q0[6];
@@ -1118,12 +1348,23 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       }
     }
     if (dup || nkept == max_branches_) continue;
+    if (!std::all_of(q, q + n, [](double v) { return std::isfinite(v); })) continue;  // (a pose beyond overflow)
     kept_loose[nkept] = loose;
     std::copy(q, q + n, kept[nkept++]);
+    // the free angle's interval (−∞, ∞ without limits); at a singular wrist inside the limits
+    double free[2] = {-HUGE_VAL, HUGE_VAL};
+    if (opt.limits && (raw[i].flags & kWristSingular) && !wrist_within_limits(T, q, opt.q_ref != nullptr, free))
+      continue;  // no representative of the branch has every joint inside its limits
+    auto put_free = [&](int row, double q4) {
+      if (!free_interval) return;
+      free_interval[2 * row] = (raw[i].flags & kWristSingular) ? q4 - (q[3] - free[0]) : NAN;
+      free_interval[2 * row + 1] = (raw[i].flags & kWristSingular) ? q4 + (free[1] - q[3]) : NAN;
+    };
     if (!opt.limits) {
       if (count < capacity) {
         std::copy(q, q + n, out + count * n);
         if (flags) flags[count] = raw[i].flags;
+        put_free(count, q[3]);
       }
       ++count;
       continue;
@@ -1153,6 +1394,13 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
         cand[j][ncand[j]++] = std::clamp(q[j], lo, hi);
       }
       ok = ncand[j] > 0;
+      if (ok && !opt.all_copies && ncand[j] > 1) {  // the copy nearest q_ref, else the middle of the limits
+        const double target = opt.q_ref ? opt.q_ref[j] : 0.5 * (lo + hi);
+        int best = 0;
+        for (int c = 1; c < ncand[j]; ++c)
+          if (std::abs(cand[j][c] - target) < std::abs(cand[j][best] - target)) best = c;
+        cand[j][0] = cand[j][best], ncand[j] = 1;
+      }
     }
     if (!ok) continue;
     int idx[6] = {0, 0, 0, 0, 0, 0};
@@ -1160,6 +1408,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       if (count < capacity) {
         for (int j = 0; j < n; ++j) out[count * n + j] = cand[j][idx[j]];
         if (flags) flags[count] = raw[i].flags;
+        put_free(count, cand[3][idx[3]]);
       }
       ++count;
       int j = n - 1;
@@ -1167,20 +1416,10 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       if (j < 0) break;
     }
   }
-  if (opt.q_ref) {  // insertion sort of the written rows by distance to q_ref
-    const int k = std::min(count, capacity);
-    auto dist = [&](int r) {
-      double s = 0.0;
-      for (int j = 0; j < n; ++j) s += (out[r * n + j] - opt.q_ref[j]) * (out[r * n + j] - opt.q_ref[j]);
-      return s;
-    };
-    for (int a = 1; a < k; ++a) {
-      for (int b = a; b > 0 && dist(b) < dist(b - 1); --b) {
-        std::swap_ranges(out + b * n, out + (b + 1) * n, out + (b - 1) * n);
-        if (flags) std::swap(flags[b], flags[b - 1]);
-      }
-    }
-  }
+  const int written = std::min(count, capacity);
+  if (opt.q_ref && written > 1) sort_rows(out, flags, free_interval, written, opt.q_ref);
+  // the cap once every row fits (else the total tells the caller the room the sorted rows need)
+  if (opt.max_solutions > 0 && count <= capacity) count = std::min(count, opt.max_solutions);
   return count;
 }
 

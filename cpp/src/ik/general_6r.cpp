@@ -11,7 +11,9 @@
 
 #include "../lie/atan2.hpp"
 #include "newton.hpp"
+#include "screwkit/ik/closed_form.hpp"
 #include "screwkit/lie/se3.hpp"
+#include "screwkit/lie/so3.hpp"
 #include "screwkit/poly/elimination.hpp"
 #include "screwkit/poly/roots.hpp"
 
@@ -86,12 +88,16 @@ const Eigen::Matrix<double, 9, 16>& right_fit() {
 
 }  // namespace
 
-General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain), method_(method) {
+namespace {
+
+void require_6r(const Chain& chain) {
   if (chain.dof() != 6) throw std::invalid_argument("General6R: the chain must have 6 joints");
   for (const JointType t : chain.joint_types())
     if (t != JointType::Revolute) throw std::invalid_argument("General6R: every joint must be revolute (6R)");
-  // joint frames at home: z along the axis, origin on it; e^{θ S_i} = F_i Rz(θ) F_i⁻¹
-  Mat4 F[6];
+}
+
+/// Joint frames at home: z along the axis, origin on it; e^{θ S_i} = F_i Rz(θ) F_i⁻¹.
+void joint_frames(const Chain& chain, Mat4* F) {
   for (int i = 0; i < 6; ++i) {
     const Vec3 w = chain.screws_home()[i].head<3>(), v = chain.screws_home()[i].tail<3>();
     const Vec3 r = w.cross(v);  // the point of the axis nearest the origin (|w| = 1)
@@ -100,57 +106,103 @@ General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain)
     F[i].block<3, 1>(0, 0) = x, F[i].block<3, 1>(0, 1) = w.cross(x), F[i].block<3, 1>(0, 2) = w;
     F[i].block<3, 1>(0, 3) = r;
   }
-  G_[0] = F[0];
-  for (int i = 1; i < 6; ++i) G_[i] = lie::inverse_se3(F[i - 1]) * F[i];
-  G_[6] = lie::inverse_se3(F[5]) * chain.home();
-  double reach = 0.0;
-  for (int i = 1; i < 7; ++i) reach += G_[i].block<3, 1>(0, 3).norm();
+}
+
+}  // namespace
+
+General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain), method_(method) {
+  require_6r(chain);
+  // every regular grouping is tried; the one whose candidates are the most accurate before the
+  // Newton polish is kept (near a degenerate grouping, e.g. a calibrated arm near a closed-form
+  // family, the elimination is ill-conditioned: its roots drift and near-singular poses lose
+  // solutions)
+  int best = -1;
+  double best_error = kRejected;
+  for (int i = 0; i < kVariants; ++i) {
+    const double e = setup(variant_at(i));
+    if (e < best_error) best_error = e, best = i;
+  }
+  if (best >= 0) {
+    setup(variant_at(best));
+    return;
+  }
+  throw std::invalid_argument(
+      "General6R: the elimination is degenerate for every grouping of the joints (it failed its self-check "
+      "with each joint eliminated in turn): the chain is not a regular 6R (e.g. coaxial or degenerate axes)");
+}
+
+General6R::General6R(const Chain& chain, const General6RVariant& variant, General6RMethod method)
+    : chain_(chain), method_(method) {
+  require_6r(chain);
+  if (!(variant.first == 0 || variant.first == 4 || variant.first == 5))
+    throw std::invalid_argument("General6R: the variant's first joint must be 0, 4 or 5");
+  if (setup(variant) >= kRejected)
+    throw std::invalid_argument("General6R: the elimination is degenerate for this grouping of the joints (it "
+                                "failed its self-check)");
+}
+
+double General6R::setup(const General6RVariant& variant) {
+  variant_ = variant;
+  variant.roles(role_);
+  Mat4 F[6];
+  joint_frames(chain_, F);
+  double reach = 0.0;  // of the chain itself, for every grouping
+  for (int i = 1; i < 6; ++i) reach += (F[i].topRightCorner<3, 1>() - F[i - 1].topRightCorner<3, 1>()).norm();
+  reach += (chain_.home().topRightCorner<3, 1>() - F[5].topRightCorner<3, 1>()).norm();
   scale_ = std::max(reach, 1e-9);
-  // the elimination works on the arm scaled to unit reach (its 14 quantities mix lengths to the
-  // first, second and third powers: in other units M would be nearly singular at every θ)
-  for (Mat4& G : G_) G.topRightCorner<3, 1>() /= scale_;
+  const Chain loop = variant.reversed ? reversed_chain(chain_) : chain_;
+  if (variant.reversed) joint_frames(loop, F);
+  // the loop's links K_j = F_j⁻¹ F_{j+1} (j < 5) and K_5 = G7 T⁻¹ G1 (G1 = F_0, G7 = F_5⁻¹ M),
+  // translations in units of the reach (the elimination's 14 quantities mix lengths to the first,
+  // second and third powers: in other units M would be nearly singular at every θ)
+  Mat4 K[5];
+  for (int j = 0; j < 5; ++j) K[j] = lie::inverse_se3(F[j]) * F[j + 1];
+  Mat4 G0 = F[0], G6 = lie::inverse_se3(F[5]) * loop.home();
+  for (Mat4* G : {&K[0], &K[1], &K[2], &K[3], &K[4], &G0, &G6}) G->topRightCorner<3, 1>() /= scale_;
+  for (int j = 0; j < 5; ++j) Kinv_[j] = lie::inverse_se3(K[j]);
+  G0inv_ = lie::inverse_se3(G0), G6inv_ = lie::inverse_se3(G6);
+  const int a = variant.first;
+  slot_[0] = (a + 1) % 6, slot_[1] = a, slot_[2] = (a + 5) % 6;
+  const Mat4 &L0 = K[(a + 2) % 6], &L1 = K[(a + 3) % 6], &L2 = K[(a + 4) % 6];
   // fixed offsets (irrational multiples of π): solutions at θ' = π, where a half-angle tangent is
   // infinite, are then unlikely
   offset_[0] = 0.5 * (std::sqrt(5.0) - 1.0), offset_[1] = std::sqrt(2.0) - 1.0, offset_[2] = 0.5 * std::sqrt(3.0) - 0.2;
   for (int i = 0; i < 3; ++i) offset_cos_[i] = std::cos(offset_[i]), offset_sin_[i] = std::sin(offset_[i]);
-  // Rz(θ) = I + sin θ K + (1 − cos θ) K², K = [e_z]×
-  Mat4 Kz = Mat4::Zero();
-  Kz(0, 1) = -1.0, Kz(1, 0) = 1.0;
-  E6s_ = lie::inverse_se3(G_[6]) * Kz * G_[6], E6c_ = lie::inverse_se3(G_[6]) * Kz * Kz * G_[6];
-  E6s_.topRightCorner<3, 1>() *= scale_, E6c_.topRightCorner<3, 1>() *= scale_;
-  // left side: Rz(θ3) G4 Rz(θ4) G5 Rz(θ5) G6 on the 64-point grid of (θ3', θ4', θ5'), fitted in the
+  // left side: Rz(θ3) L0 Rz(θ4) L1 Rz(θ5) L2 on the 64-point grid of (θ3', θ4', θ5'), fitted in the
   // basis (1, c3', s3') ⊗ X45(θ4', θ5')
   Eigen::Matrix<double, 64, 27> B;
   Eigen::Matrix<double, 64, 14> Y;
   auto shifted = [](double c, double s, double off, double& co, double& so) {
     co = c * std::cos(off) - s * std::sin(off), so = s * std::cos(off) + c * std::sin(off);
   };
-  for (int a = 0; a < 4; ++a)
+  for (int ia = 0; ia < 4; ++ia)
     for (int b = 0; b < 4; ++b)
       for (int e = 0; e < 4; ++e) {
-        const int row = 16 * a + 4 * b + e;
+        const int row = 16 * ia + 4 * b + e;
         const Vec9 x = products(kGridC[b], kGridS[b], kGridC[e], kGridS[e]);
-        B.row(row) << x.transpose(), kGridC[a] * x.transpose(), kGridS[a] * x.transpose();
+        B.row(row) << x.transpose(), kGridC[ia] * x.transpose(), kGridS[ia] * x.transpose();
         double c3, s3, c4, s4, c5, s5;
-        shifted(kGridC[a], kGridS[a], offset_[0], c3, s3);
+        shifted(kGridC[ia], kGridS[ia], offset_[0], c3, s3);
         shifted(kGridC[b], kGridS[b], offset_[1], c4, s4);
         shifted(kGridC[e], kGridS[e], offset_[2], c5, s5);
-        const Cols34 X = (rz(c3, s3) * G_[3] * rz(c4, s4) * G_[4] * rz(c5, s5) * G_[5]).rightCols<2>();
+        const Cols34 X = (rz(c3, s3) * L0 * rz(c4, s4) * L1 * rz(c5, s5) * L2).rightCols<2>();
         Y.row(row) = quantities(X).transpose();
       }
   left_ = (fit_operator(B) * Y).transpose();
-  const Eigen::Matrix<double, 9, 9> K = half_angle_map();
-  for (int k = 0; k < 3; ++k) leftK_.middleCols<9>(9 * k) = left_.middleCols<9>(9 * k) * K;
+  const Eigen::Matrix<double, 9, 9> Kh = half_angle_map();
+  for (int k = 0; k < 3; ++k) leftK_.middleCols<9>(9 * k) = left_.middleCols<9>(9 * k) * Kh;
   // Self-check: for special geometry (intersecting or parallel axes, as in Pieper and UR arms) B
-  // loses rank or the pencil is singular and the elimination finds nothing; three fixed test poses
-  // must give back the angles that made them.
+  // may lose rank or the pencil be singular, and the elimination then finds nothing; three fixed
+  // test poses must give back the angles that made them.
   const double probes[3][6] = {{0.3, -0.7, 1.1, 0.4, -1.3, 0.9}, {-2.1, 0.5, -0.4, 2.6, 0.8, -1.7}, {1.4, 2.2, -2.8, -0.9, 2.0, 0.2}};
+  double raw_error = 0.0;  // of the probes' solutions before their Newton polish
+  bool shared = false;
   for (const auto& probe : probes) {
     const Eigen::Map<const Eigen::Matrix<double, 6, 1>> q(probe);
     double sols[16 * 6];
     int k = 0;
     try {
-      k = solve(chain.fk(q), sols, 16);
+      k = solve_impl(chain_.fk(q), sols, 16, &raw_error);
     } catch (const std::runtime_error&) {
       k = 0;
     }
@@ -160,11 +212,14 @@ General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain)
       for (int j = 0; j < 6; ++j) d = std::max(d, std::abs(std::remainder(sols[6 * s + j] - q[j], kTwoPi)));
       found = d <= 1e-6;
     }
-    if (!found)
-      throw std::invalid_argument(
-          "General6R: the elimination is degenerate for this geometry (special axes, e.g. intersecting or parallel "
-          "ones: it failed its self-check); solve such chains in closed form (ik.solve)");
+    if (!found) return kRejected;
+    // solutions sharing the determinant's angle θ3 (a symmetry of the geometry, e.g. wrist flips
+    // that keep joint 5): its roots are all double, where the null vectors are the least reliable
+    for (int s = 0; s < std::min(k, 16); ++s)
+      for (int t = s + 1; t < std::min(k, 16); ++t)
+        if (std::abs(std::remainder(sols[6 * s + role_[2]] - sols[6 * t + role_[2]], kTwoPi)) <= 1e-8) shared = true;
   }
+  return shared ? 1.0 + raw_error : raw_error;
 }
 
 namespace {
@@ -390,16 +445,21 @@ int eigenvalue_roots(const Coeffs* C, double* th) {
 
 }  // namespace
 
-int General6R::solve(const Mat4& T, double* out, int capacity) const {
-  // right side G3⁻¹ Rz(−θ2) G2⁻¹ Rz(−θ1) G1⁻¹ T G7⁻¹ on the 16-point (θ1, θ2) grid, fitted in X12, 1
-  Mat4 Ts = T;  // in units of the reach
+int General6R::solve(const Mat4& T, double* out, int capacity) const { return solve_impl(T, out, capacity, nullptr); }
+
+int General6R::solve_impl(const Mat4& T, double* out, int capacity, double* raw_error) const {
+  // right side A Rz(−θ2) B Rz(−θ1) C (for the first grouping G3⁻¹ Rz(−θ2) G2⁻¹ Rz(−θ1) G1⁻¹ T G7⁻¹)
+  // on the 16-point (θ1, θ2) grid, fitted in X12, 1; the links in units of the reach, the pose's
+  // link K6⁻¹ = G1⁻¹ T G7⁻¹ (T⁻¹ for the reversed loop)
+  Mat4 Ts = variant_.reversed ? lie::inverse_se3(T) : T;
   Ts.topRightCorner<3, 1>() /= scale_;
-  const Mat4 Tp = lie::inverse_se3(G_[0]) * Ts * lie::inverse_se3(G_[6]);
-  const Mat4 G2i = lie::inverse_se3(G_[1]), G3i = lie::inverse_se3(G_[2]);
+  const Mat4 K5inv = G0inv_ * Ts * G6inv_;
+  auto link = [&](int j) -> const Mat4& { return j == 5 ? K5inv : Kinv_[j]; };
+  const Mat4 &A = link(slot_[0]), &Bl = link(slot_[1]), &Cl = link(slot_[2]);
   Eigen::Matrix<double, 16, 14> Y;
   for (int a = 0; a < 4; ++a) {
-    const Cols34 U = G2i * rz_times(kGridC[a], -kGridS[a], Tp.rightCols<2>());
-    for (int b = 0; b < 4; ++b) Y.row(4 * a + b) = quantities(G3i * rz_times(kGridC[b], -kGridS[b], U)).transpose();
+    const Cols34 U = Bl * rz_times(kGridC[a], -kGridS[a], Cl.rightCols<2>());
+    for (int b = 0; b < 4; ++b) Y.row(4 * a + b) = quantities(A * rz_times(kGridC[b], -kGridS[b], U)).transpose();
   }
   const Eigen::Matrix<double, 14, 9> Q = right_fit().lazyProduct(Y).transpose();
   if (!Q.allFinite()) return 0;  // a pose so far away that p·p overflows: unreachable
@@ -526,31 +586,45 @@ int General6R::solve(const Mat4& T, double* out, int capacity) const {
     const double u3 = roots[k], c3 = roots_c[k], s3 = roots_s[k];
     const double c4 = (e4 * e4 - n4 * n4) / r4, s4 = 2.0 * n4 * e4 / r4, c5 = (e5 * e5 - n5 * n5) / r5,
                  s5 = 2.0 * n5 * e5 / r5;
+    // the angles in their roles θ1 … θ6, and their cosines and sines (fk and J_s then need no
+    // trigonometric calls), written to the chain's joints role_[k]
     double q[6], cq[6], sq[6];
-    auto shifted = [&](int j, double c, double s, int i) {
-      cq[j] = c * offset_cos_[i] - s * offset_sin_[i], sq[j] = s * offset_cos_[i] + c * offset_sin_[i];
+    const int* jr = role_;
+    auto shifted = [&](int role, double c, double s, int i) {
+      cq[jr[role]] = c * offset_cos_[i] - s * offset_sin_[i], sq[jr[role]] = s * offset_cos_[i] + c * offset_sin_[i];
     };
     shifted(2, c3, s3, 0), shifted(3, c4, s4, 1), shifted(4, c5, s5, 2);
-    q[2] = u3 + offset_[0], q[3] = 2.0 * detail::atan2(n4, e4) + offset_[1], q[4] = 2.0 * detail::atan2(n5, e5) + offset_[2];
+    q[jr[2]] = u3 + offset_[0], q[jr[3]] = 2.0 * detail::atan2(n4, e4) + offset_[1];
+    q[jr[4]] = 2.0 * detail::atan2(n5, e5) + offset_[2];
     const Eigen::Matrix<double, 4, 1> x12 =
         (PA.leftCols<9>() + c3 * PA.middleCols<9>(9) + s3 * PA.rightCols<9>()) * products(c4, s4, c5, s5);
     const double h1 = std::sqrt(x12[0] * x12[0] + x12[1] * x12[1]), h2 = std::sqrt(x12[2] * x12[2] + x12[3] * x12[3]);
     if (!(h1 > 0.0) || !(h2 > 0.0)) continue;
-    cq[0] = x12[1] / h1, sq[0] = x12[0] / h1, cq[1] = x12[3] / h2, sq[1] = x12[2] / h2;
-    q[0] = detail::atan2(sq[0], cq[0]), q[1] = detail::atan2(sq[1], cq[1]);
-    // F0 = fk(q | θ6 = 0) and J_s(q), which does not depend on θ6; Rz(θ6) = G7 F0⁻¹ T G7⁻¹, whose
-    // first column is (cos θ6, sin θ6, 0); fk(q) = F0 G7⁻¹ Rz(θ6) G7
-    cq[5] = 1.0, sq[5] = 0.0;
+    cq[jr[0]] = x12[1] / h1, sq[jr[0]] = x12[0] / h1, cq[jr[1]] = x12[3] / h2, sq[jr[1]] = x12[2] / h2;
+    q[jr[0]] = detail::atan2(x12[0], x12[1]), q[jr[1]] = detail::atan2(x12[2], x12[3]);
+    // the eliminated joint e: with F0 = fk(q | θe = 0), T F0⁻¹ = exp(θe S_e(q)), a rotation about the
+    // current axis S_e(q) (column e of J_s(q), which does not depend on θe): the angle it turns a
+    // vector x ⊥ that axis by
+    const int e = jr[5];
+    cq[e] = 1.0, sq[e] = 0.0;
     Jacobian J;
     const Mat4 F0 = chain_.fk_cos_sin(cq, sq, &J);
-    const Mat3 RG = G_[6].topLeftCorner<3, 3>();
-    const Vec3 w = F0.topLeftCorner<3, 3>().transpose() * (T.topLeftCorner<3, 3>() * RG.row(0).transpose());
-    const double x6 = RG.row(0).dot(w), y6 = RG.row(1).dot(w), h6 = std::sqrt(x6 * x6 + y6 * y6);
+    const Vec3 w = J.col(e).head<3>();
+    const Vec3 x = (std::abs(w.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(w).normalized();
+    const Vec3 y = T.topLeftCorner<3, 3>() * (F0.topLeftCorner<3, 3>().transpose() * x);
+    const double x6 = x.dot(y), y6 = w.dot(x.cross(y)), h6 = std::sqrt(x6 * x6 + y6 * y6);
     if (!(h6 > 0.0)) continue;
-    cq[5] = x6 / h6, sq[5] = y6 / h6, q[5] = detail::atan2(y6, x6);
-    const Mat4 F = F0 * (Mat4::Identity() + sq[5] * E6s_ + (1.0 - cq[5]) * E6c_);
-    const detail::NewtonStart start{cq, sq, &J, &F};
+    cq[e] = x6 / h6, sq[e] = y6 / h6, q[e] = detail::atan2(y6, x6);
+    // J_s(q) holds for the last joint eliminated (no column depends on θ6); else it is recomputed
+    const detail::NewtonStart start{cq, sq, e == 5 ? &J : nullptr, nullptr};
+    double error0 = 0.0;  // the candidate's pose error (position relative to the reach, rotation)
+    if (raw_error) {
+      const Mat4 F = chain_.fk_cos_sin(cq, sq);
+      const Vec3 dw = lie::vee3(T.topLeftCorner<3, 3>() * F.topLeftCorner<3, 3>().transpose());
+      error0 = std::max((T.topRightCorner<3, 1>() - F.topRightCorner<3, 1>()).norm() / scale_, dw.norm());
+    }
     if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2, &start)) continue;  // kept at 1e-10
+    if (raw_error) *raw_error = std::max(*raw_error, error0);
     for (double& a : q) a = wrap_angle(a);
     bool dup = false;
     for (int s = 0; s < count && !dup; ++s) {

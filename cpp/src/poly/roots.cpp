@@ -216,6 +216,10 @@ struct TrigRoots {
   bool dbl[kCap] = {};
   int count = 0;
   bool unresolved = false;  // an ambiguity left at the resolution limit
+  // work left (interval examinations and extremum searches): a flat stretch or a dense cluster
+  // (|p| within rounding of zero over a range) costs at most this much, and is then unresolved
+  int work = kMaxWork;
+  static constexpr int kMaxWork = 120;
 
   void add(double t, bool is_double) noexcept {
     if (count == kCap) {
@@ -231,6 +235,10 @@ struct TrigRoots {
   /// (η ≤ imag_tol) gives: one (double) root.
   void touch(double t, double lo, double hi, bool cross_allowed, int side_sign) noexcept {
     auto sgn = [](double v) { return (v > 0.0) - (v < 0.0); };
+    if ((work -= 8) < 0) {
+      unresolved = true;
+      return;
+    }
     double v[3], vlo[3];
     trig_eval(a, b, n, lo, vlo);
     const double te = trig_newton(a, b, n, 1, t, lo, hi, vlo[1], v);
@@ -260,6 +268,10 @@ struct TrigRoots {
     // |p − H| ≤ E and |p′ − H′| ≤ E1 for the cubic Hermite interpolant H (max|p⁗| ≤ B4), plus rounding
     const double h3 = h * h * h, E = h3 * h / 384.0 * B4 + floor, E1 = 0.02 * h3 * B4 + n * floor;
     if (clear(h, E, p0, p1, d0, d1)) return;
+    if (--work < 0) {
+      unresolved = true;
+      return;
+    }
     const bool can_split = h3 * h / 384.0 * B4 > floor && h > 1e-12;
     const double c[4] = {p0, h * d0, 3.0 * (p1 - p0) - h * (2.0 * d0 + d1), 2.0 * (p0 - p1) + h * (d0 + d1)};
     auto H = [&](double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; };

@@ -11,16 +11,19 @@
 
 namespace screwkit::ik {
 
-/// The number of threads parallel_ranges uses: num_threads (0: all hardware threads), at most m.
+/// The number of threads parallel_ranges uses: num_threads (0: all hardware threads), at most the
+/// hardware threads (more would only share the same cores) and at most m.
 inline int thread_count(long m, int num_threads) noexcept {
-  const int threads = num_threads > 0 ? num_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = num_threads > 0 ? std::min(num_threads, hardware) : hardware;
   return static_cast<int>(std::min<long>(threads, std::max<long>(m, 1)));
 }
 
 /// Calls fn(lo, hi, t) for the thread_count(m, num_threads) contiguous ranges [lo, hi) splitting
 /// [0, m), each on its own thread; t is the range's index, 0 being the calling thread.
 /// An exception thrown by fn on any thread is rethrown on the calling thread after all have joined
-/// (the first one, by range index).
+/// (the first one, by range index). A thread that cannot be started (the system's limit) leaves
+/// its range, and those after it, to the calling thread: fewer threads, never an abort.
 template <class Fn>
 void parallel_ranges(long m, int num_threads, Fn&& fn) {
   const int threads = thread_count(m, num_threads);
@@ -33,8 +36,14 @@ void parallel_ranges(long m, int num_threads, Fn&& fn) {
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(range, t);
+  int started = 1;
+  try {
+    pool.reserve(threads);
+    for (; started < threads; ++started) pool.emplace_back(range, started);
+  } catch (const std::exception&) {  // std::system_error (no thread) or std::bad_alloc
+  }
   range(0);
+  for (int t = started; t < threads; ++t) range(t);
   for (auto& th : pool) th.join();
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);

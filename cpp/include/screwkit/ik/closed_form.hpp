@@ -39,13 +39,19 @@ Classification classify(const Chain& chain, double tol = 1e-9);
 /// Per-solution flags (for a reversed-chain family they name the reversed chain's joints: there
 /// "θ4" is joint 3, "θ5" joint 2 and "q1" joint 6 of the chain).
 enum SolutionFlag : std::uint8_t {
-  kWristSingular = 1,     ///< θ5 at 0 or π: only θ4 ± θ6 is determined; θ4 was taken from q_ref or 0
-  kPositionSingular = 2,  ///< the wrist centre on joint 1's axis: q1 was taken from q_ref or 0
+  kWristSingular = 1,     ///< θ5 at 0 or π: only θ4 ± θ6 is determined (θ4 from q_ref, else 0, moved into the limits)
+  kPositionSingular = 2,  ///< the wrist centre on joint 1's axis: q1 from q_ref, else 0, moved to put the joints inside the limits
 };
 
 struct SolveOptions {
-  bool limits = true;             ///< wrap into joint limits, with every 2π copy inside them
-  const double* q_ref = nullptr;  ///< n values: sort by distance to it, pick free angles from it
+  bool limits = true;             ///< wrap into joint limits (rows outside them dropped)
+  const double* q_ref = nullptr;  ///< n values: sort by distance to it, pick free angles and copies near it
+  /// With limits: every 2π copy of each joint inside them (false: each branch once, each joint in
+  /// the copy nearest q_ref, else nearest the middle of its limits).
+  bool all_copies = false;
+  /// > 0: at most this many rows (with q_ref, the nearest), once all the rows fit in the capacity
+  /// (when they do not, the total is returned as without it, to size the buffer)
+  int max_solutions = 0;
 };
 
 /// An immutable closed-form solver for one chain; solve() is thread-safe and allocation-free.
@@ -57,14 +63,15 @@ class ClosedFormIK {
   /// one) gives one copy, in the turn next to a finite bound (none: the angle in (−π, π]).
   static constexpr int kMaxCopies = 16;
   /// A 6R chain without a family to `tol` but with one to this tolerance (e.g. a calibrated arm,
-  /// wrist axes missing each other by 1e-4 of the reach) is also solved by that family's closed
-  /// form on the chain itself, every branch Newton-polished on fk (20 steps).
+  /// wrist axes missing each other by 1e-4 of the reach), should General6R refuse it, is solved by
+  /// that family's closed form on the chain itself, every branch Newton-polished on fk (20 steps).
   static constexpr double kNearFamilyTol = 1e-2;
 
-  /// A 6R chain with no closed-form family is solved by the general 6R elimination (General6R),
-  /// and, near a family (kNearFamilyTol), also by that family's closed form: the union of both
-  /// (either may be unavailable: General6R refuses nearly degenerate geometry); throws
-  /// std::invalid_argument naming the family when there is none of these.
+  /// A 6R chain with no closed-form family (special axes, a calibrated arm near a family, or a
+  /// general geometry) is solved by the general 6R elimination (General6R, with the best
+  /// conditioned grouping of the joints); throws std::invalid_argument naming the cause for a chain
+  /// that cannot be solved (fewer than 6 independent motions, not 6 joints, prismatic joints
+  /// without a family).
   explicit ClosedFormIK(const Chain& chain, double tol = 1e-9);
 
   const Chain& chain() const noexcept { return chain_; }
@@ -77,11 +84,16 @@ class ClosedFormIK {
   /// arm's reach, rotation in rad). With q_ref, the rows written are sorted by distance to it (when
   /// the count exceeds `capacity`, the first `capacity` found are the ones written and sorted). Writes at most `capacity` rows to
   /// `out` (and flags, if given) and returns the total number found (0: unreachable).
+  /// `free_interval` (2 per row, if given): for a wrist-singular row the range of θ4 (the free
+  /// angle) over which the branch, moved along its self-motion, keeps every joint inside the
+  /// limits (±∞ when none binds); NaN for other rows. At a singular wrist with limits, the row is
+  /// the representative inside the limits nearest q_ref's θ4, else the middle of that range, and a
+  /// branch with none inside them is dropped. A non-finite T gives 0 rows.
   int solve(const Mat4& T, double* out, int capacity, const SolveOptions& options = {},
-            std::uint8_t* flags = nullptr) const;
+            std::uint8_t* flags = nullptr, double* free_interval = nullptr) const;
 
-  /// Upper bound of solve()'s count for any pose, joint-limit copies included.
-  int max_solutions(bool limits = true) const noexcept;
+  /// Upper bound of solve()'s count for any pose (limits and all_copies: joint-limit copies included).
+  int max_solutions(bool limits = true, bool all_copies = true) const noexcept;
   /// Number of 2π copies of joint j's angle that its limits hold at most (1 for prismatic joints).
   int copies(int j) const noexcept;
 
@@ -106,12 +118,18 @@ class ClosedFormIK {
   // Newton refinement on the full forward kinematics (joint `fixed`, if ≥ 0, held: a free angle);
   // true when fk(q) then matches T to 1e-10.
   bool verify_and_refine(const Mat4& T, double* q, int fixed) const;
+  // a wrist-singular row moved along its self-motion into the limits (false: impossible)
+  bool wrist_within_limits(const Mat4& T, double* q, bool keep, double* free) const;
+  // some 2π copy of every joint inside the limits (θ4, θ6 of a singular wrist: along their self-motion)
+  bool inside_limits(const double* q, std::uint8_t flags) const;
+  // a position-singular raw row i (q1 free) re-solved with q1 moved to put every joint inside the limits
+  void position_within_limits(const Mat4& T, int i, int nraw, const double* q_free, Raw* raw) const;
 
   Chain chain_;
   Classification class_;
   std::shared_ptr<const ClosedFormIK> reversed_;  // set when the family is the reversed chain's
   std::shared_ptr<const General6R> general_;      // set when there is no family (a general 6R)
-  std::shared_ptr<const ClosedFormIK> near_;       // no family, but one within kNearFamilyTol: its closed form
+  std::shared_ptr<const ClosedFormIK> near_;       // no family nor General6R, a family within kNearFamilyTol
   int max_branches_ = 8;
   double scale_ = 1.0;  // lengths are divided by it internally
   double defect_ = 0.0;  // how far the geometry is from the family's (within the tolerance): then every branch is refined

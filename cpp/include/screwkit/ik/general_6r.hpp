@@ -14,6 +14,23 @@ enum class General6RMethod {
   Eigenvalues,  ///< the 24 × 24 companion (or, M2 ill-conditioned, QZ) eigenvalues of M(x3), x3 = tan(θ3'/2)
 };
 
+/// Which joints the elimination groups (a Raghavan–Roth variant). The closure of the loop
+/// Rz(θ1) K1 Rz(θ2) K2 … Rz(θ6) K6 = I (K_i the links in joint frames, K6 = G7 T⁻¹ G1 the one
+/// holding the pose) holds for any cyclic start and, on the reversed chain, for either direction;
+/// started at joint `first` (0, 4 or 5, 0-based along the direction) the joints fall in the roles
+/// below with the pose's link outside the fitted left side, so the left side is fitted once per chain.
+struct General6RVariant {
+  bool reversed = false;  ///< the loop taken from the tool to the base (joints 6 … 1, pose T⁻¹)
+  int first = 0;          ///< 0, 4 or 5: the joint (0-based, along the direction) taken as "θ1"
+  /// The chain's joints (0-based) in the roles θ1 … θ6 of the equations (θ6 eliminated, θ3 the root).
+  void roles(int* joint) const noexcept {
+    for (int k = 0; k < 6; ++k) {
+      const int i = (first + k) % 6;
+      joint[k] = reversed ? 5 - i : i;
+    }
+  }
+};
+
 /// General 6R inverse kinematics. With joint frames F_i (z along axis i at home), the chain is
 /// T = G1 Rz(θ1) G2 Rz(θ2) … G6 Rz(θ6) G7, so Rz(θ3) G4 Rz(θ4) G5 Rz(θ5) G6 = G3⁻¹ Rz(−θ2) G2⁻¹
 /// Rz(−θ1) G1⁻¹ T G7⁻¹ Rz(−θ6); its third and fourth columns l, p are free of θ6. These 6
@@ -34,12 +51,26 @@ enum class General6RMethod {
 /// quadratic for two solutions sharing θ3); θ4, θ5 from ratios of m, θ1, θ2 from B X12 = A X45,
 /// θ6 from the remaining rotation; each candidate is Newton-polished on fk and kept when fk
 /// matches T to 1e-10 (position relative to the reach, rotation in rad).
+/// The equations above are one grouping of the joints (General6RVariant{false, 0}); special axes
+/// (intersecting, parallel: a_i = 0, α_i = 0 or π) can make it degenerate (B loses rank, det M
+/// vanishes identically), and another grouping then is regular: the loop started at joint 5 or 6,
+/// or the reversed loop, so that the special pairs fall where they do no harm.
 class General6R {
  public:
-  /// Throws std::invalid_argument unless the chain has 6 revolute joints and the elimination is
-  /// regular for it: three fixed probe poses must give back their angles (special geometry, e.g.
-  /// the intersecting and parallel axes of Pieper and UR arms, makes B or the pencil singular).
+  /// The 6 groupings tried, in order: each joint eliminated once.
+  static constexpr int kVariants = 6;
+  /// The i-th grouping (i < kVariants): forward first 0, 4, 5, then reversed first 0, 4, 5.
+  static General6RVariant variant_at(int i) noexcept { return {i >= 3, (i % 3 == 0) ? 0 : (i % 3 == 1 ? 4 : 5)}; }
+
+  /// Of the groupings for which the elimination is regular (three fixed probe poses must give back
+  /// their angles), the best conditioned: one whose θ3 no two solutions of those poses share (their
+  /// determinant's roots would all be double), and of those the one whose solutions are the most
+  /// accurate before their Newton polish. Throws std::invalid_argument unless the chain has 6
+  /// revolute joints and some grouping passes (e.g. not for coaxial or degenerate chains).
   explicit General6R(const Chain& chain, General6RMethod method = General6RMethod::Determinant);
+  /// This grouping only; throws std::invalid_argument if it fails the self-check.
+  General6R(const Chain& chain, const General6RVariant& variant,
+            General6RMethod method = General6RMethod::Determinant);
 
   /// All real solutions for T (angles in (−π, π], limits not applied), at most 16, distinct to
   /// 1e-7; writes min(k, capacity) rows of 6 to out and returns k.
@@ -47,13 +78,23 @@ class General6R {
 
   const Chain& chain() const noexcept { return chain_; }
   General6RMethod method() const noexcept { return method_; }
+  const General6RVariant& variant() const noexcept { return variant_; }
 
  private:
+  // fits the grouping's left side; returns the largest error of the probe poses' solutions
+  // before their Newton polish (plus 1 if two share θ3), kRejected if a probe's angles are not found
+  double setup(const General6RVariant& variant);
+  int solve_impl(const Mat4& T, double* out, int capacity, double* raw_error) const;
+  static constexpr double kRejected = 1e300;
+
   Chain chain_;
-  Mat4 G_[7];                           // translations in units of scale_
+  General6RVariant variant_;
+  int role_[6];                         // the chain's joint in each role θ1 … θ6
+  Mat4 Kinv_[6];                        // inverses of the loop's links (in units of scale_), Kinv_[5] per pose
+  Mat4 G0inv_, G6inv_;                  // K6⁻¹ = G1⁻¹ T' G7⁻¹ (T' = T, or T⁻¹ reversed)
+  int slot_[3];                         // the links A, B, C of the right side A Rz(−θ2) B Rz(−θ1) C
   double offset_[3];                    // θ3, θ4, θ5 = half-angle variable + offset
   double offset_cos_[3], offset_sin_[3];
-  Mat4 E6s_, E6c_;                      // G7⁻¹ Rz(θ6) G7 = I + sin θ6 E6s_ + (1 − cos θ6) E6c_ (chain units)
   Eigen::Matrix<double, 14, 27> left_;  // (1, c3', s3') ⊗ X45' coefficients of the 14 left quantities
   Eigen::Matrix<double, 14, 27> leftK_;  // the same in the monomials of the half-angle tangents x4, x5
   double scale_;                        // the reach: the length unit inside, and of the tolerance

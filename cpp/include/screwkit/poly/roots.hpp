@@ -26,8 +26,9 @@ int real_roots_quadratic(double a, double b, double c, double* roots, double rel
 /// with η ≤ imag_tol would (located on p when |H| ≤ 2E there), is one root (a near-double root),
 /// flagged in `double_root` when given. Ambiguous intervals are halved (E shrinks 16-fold) down to
 /// the coefficients' rounding level (`rounding` times their sum; the coefficients are scaled to a
-/// largest of 1 first); `unresolved`, when given, is set if an ambiguity remains there (a root
-/// cluster or a flat stretch within rounding of zero: the roots reported there are unreliable), if
+/// largest of 1 first), with a bounded amount of work in all; `unresolved`, when given, is set if an
+/// ambiguity remains there or after them (a root cluster or a flat stretch within rounding of zero:
+/// the roots reported there are unreliable), if
 /// rounding produced more than 2n sign changes (the closest are merged), or if p ≡ 0. Returns the
 /// count (≤ 2n, distinct, ascending in [0, 2π)).
 int trig_real_roots(const double* a, const double* b, int n, double* roots, double imag_tol = 1e-6,

@@ -1,0 +1,423 @@
+"""Inverse kinematics of 6R arms with special axes but no closed-form family (issue 19): commercial
+arms from their makers' URDFs, random arms with a_i = 0, alpha_i = 0 or pi, d_i = 0 in every
+position and in pairs, and calibrated (perturbed) industrial arms. Every pose's generating q must
+be among the solutions, every row must reproduce the pose, and the solution sets must agree with
+independent methods: the elimination with another joint eliminated, and Newton from many starts."""
+
+import numpy as np
+import pytest
+
+import screwkit as sk
+from screwkit import ik, robots
+
+from commercial_arms import ARMS, arm
+
+
+def _wrapped(d):
+    return np.abs(np.remainder(d + np.pi, 2 * np.pi) - np.pi)
+
+
+def _reach(chain):
+    frames = [np.eye(4)] + list(chain.link_poses(np.zeros(chain.dof))) + [chain.fk(np.zeros(chain.dof))]
+    return sum(np.linalg.norm(b[:3, 3] - a[:3, 3]) for a, b in zip(frames, frames[1:]))
+
+
+def _pose_error(chain, q, T, reach):
+    F = chain.fk(q)
+    dR = F[:3, :3].T @ T[:3, :3]
+    w = 0.5 * np.array([dR[2, 1] - dR[1, 2], dR[0, 2] - dR[2, 0], dR[1, 0] - dR[0, 1]])
+    angle = np.arctan2(np.linalg.norm(w), (np.trace(dR) - 1) / 2)  # accurate near 0, unlike arccos
+    return max(np.linalg.norm(F[:3, 3] - T[:3, 3]) / reach, angle)
+
+
+def _check_pose(chain, q, S, reach, limits=False):
+    """The generating q is a row (up to 2 pi unless limits), every row reproduces fk(q)."""
+    T = chain.fk(q)
+    assert len(S) > 0, q
+    d = np.abs(S - q) if limits else _wrapped(S - q)
+    assert d.max(axis=1).min() <= 1e-6, (q, S)
+    for s in S:
+        assert _pose_error(chain, s, T, reach) <= 2e-10, (q, s)
+
+
+def _sample_q(chain, rng, k):
+    lo = np.maximum(chain.lower, -np.pi)
+    hi = np.minimum(chain.upper, np.pi)
+    lo = np.where(hi - lo < 0.5, chain.lower, lo)
+    hi = np.where(hi - lo < 0.5, chain.upper, hi)
+    return rng.uniform(lo, hi, (k, 6))
+
+
+@pytest.mark.parametrize("name", list(ARMS))
+def test_commercial_arm_every_pose_solved(name):
+    chain = arm(name)
+    assert ik.classify(chain).family == "none"
+    reach = _reach(chain)
+    rng = np.random.default_rng(19)
+    Q = _sample_q(chain, rng, 400)
+    sols, index = ik.solve_batch(chain, np.array([chain.fk(q) for q in Q]), limits=False)
+    for i, q in enumerate(Q):
+        _check_pose(chain, q, sols[index == i], reach)
+    for q in Q[:100]:  # with the arm's own limits: q itself (inside them) is a row
+        S = ik.solve(chain, chain.fk(q))
+        _check_pose(chain, q, S, reach, limits=True)
+        assert np.all(S >= chain.lower - 1e-12) and np.all(S <= chain.upper + 1e-12)
+
+
+@pytest.mark.parametrize("name", list(ARMS))
+def test_groupings_agree(name):
+    """Each grouping of the joints that is regular for the arm (another joint eliminated, the loop
+    opened elsewhere) is an independent elimination: all give the same solution sets."""
+    chain = arm(name)
+    solvers = []
+    for e in range(6):
+        try:
+            solvers.append(ik.General6R(chain, eliminate=e))
+        except ValueError:
+            pass
+    assert len(solvers) >= 2
+    rng = np.random.default_rng(5)
+    for q in _sample_q(chain, rng, 40):
+        T = chain.fk(q)
+        sets = [g.solve(T) for g in solvers]
+        for S in sets[1:]:
+            assert len(S) == len(sets[0]), (q, [len(s) for s in sets])
+            for s in S:
+                assert _wrapped(sets[0] - s).max(axis=1).min() <= 1e-6
+
+
+def _newton_multistart(chain, T, rng, starts=150, iters=40):
+    """Solutions found by damped Newton on fk from random starts (independent of any elimination)."""
+    found = []
+    reach = _reach(chain)
+    for q in rng.uniform(-np.pi, np.pi, (starts, 6)):
+        for _ in range(iters):
+            F = chain.fk(q)
+            dR = T[:3, :3] @ F[:3, :3].T
+            w = 0.5 * np.array([dR[2, 1] - dR[1, 2], dR[0, 2] - dR[2, 0], dR[1, 0] - dR[0, 1]])
+            V = np.r_[w, T[:3, 3] - F[:3, 3] - np.cross(w, F[:3, 3])]
+            if np.linalg.norm(V) < 1e-13:
+                break
+            J = chain.jacobian_space(q)
+            q = q + np.linalg.lstsq(J, V, rcond=1e-10)[0] * (1.0 if np.linalg.norm(V) < 0.1 else 0.5)
+        if _pose_error(chain, q, T, reach) <= 1e-10 and np.linalg.svd(chain.jacobian_space(q))[1][-1] > 1e-6:
+            found.append(np.remainder(q + np.pi, 2 * np.pi) - np.pi)
+    return found
+
+
+@pytest.mark.parametrize("name", list(ARMS))
+def test_newton_from_many_starts_finds_nothing_more(name):
+    chain = arm(name)
+    rng = np.random.default_rng(11)
+    for q in _sample_q(chain, rng, 3):
+        T = chain.fk(q)
+        S = ik.solve(chain, T, limits=False)
+        for s in _newton_multistart(chain, T, rng):
+            assert _wrapped(S - s).max(axis=1).min() <= 1e-6, (q, s)
+
+
+def test_issue_example_a0_zero():
+    t = robots.dh_table("general_6r", seed=0)
+    a = t.a.copy()
+    a[0] = 0
+    chain = sk.Chain.from_dh(a, t.alpha, t.d, t.theta_offset)
+    q = np.full(6, 0.4)
+    _check_pose(chain, q, ik.solve(chain, chain.fk(q), limits=False), _reach(chain))
+
+
+SPECIAL_KINDS = ("a0", "alpha0", "alphapi", "d0")
+
+
+def _special_arm(rng, k):
+    """A random standard-DH 6R arm with 1 to 3 special parameters (a_i = 0, alpha_i = 0 or pi,
+    d_i = 0) at random positions; the arm index k cycles every single kind through every position."""
+    sign = rng.choice([-1.0, 1.0], 6)
+    a, alpha, d = rng.uniform(0.1, 0.5, 6), sign * rng.uniform(0.4, np.pi - 0.4, 6), rng.uniform(0.1, 0.5, 6)
+    picks = [(SPECIAL_KINDS[k % 4], (k // 4) % 6)]
+    for _ in range(rng.integers(0, 3)):
+        picks.append((SPECIAL_KINDS[rng.integers(4)], int(rng.integers(6))))
+    for kind, i in picks:
+        if kind == "a0":
+            a[i] = 0.0
+        elif kind == "alpha0":
+            alpha[i] = 0.0
+        elif kind == "alphapi":
+            alpha[i] = np.pi
+        else:
+            d[i] = 0.0
+    return a, alpha, d, picks
+
+
+def _degenerate(chain, rng):
+    """Rank of J_s below 6 at random configurations: not a 6-DOF positioning chain."""
+    return all(np.linalg.svd(chain.jacobian_space(q))[1][-1] < 1e-8 for q in rng.uniform(-np.pi, np.pi, (3, 6)))
+
+
+def test_random_special_geometry_arms():
+    rng = np.random.default_rng(2019)
+    solved = 0
+    for k in range(144):
+        a, alpha, d, picks = _special_arm(rng, k)
+        chain = sk.Chain.from_dh(a, alpha, d, rng.uniform(-np.pi, np.pi, 6))
+        try:
+            solver = ik.Solver(chain)
+        except ValueError as e:
+            assert _degenerate(chain, rng), (picks, str(e))
+            continue
+        solved += 1
+        reach = _reach(chain)
+        Q = rng.uniform(-np.pi, np.pi, (25, 6))
+        sols, index = solver.solve_batch(np.array([chain.fk(q) for q in Q]), 0, False)
+        for i, q in enumerate(Q):
+            if np.linalg.svd(chain.jacobian_space(q))[1][-1] < 1e-7:
+                continue  # a singular configuration of this arm: its own tests cover those
+            _check_pose(chain, q, sols[index == i], reach)
+    assert solved >= 100
+
+
+CALIBRATED_BASES = ("puma560", "ur5", "ur10", "kuka_kr16", "abb_irb140")
+CALIBRATION_SIZES = (1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1)
+
+
+def _calibrated(name, size, rng):
+    t = robots.dh_table(name)
+    p = lambda x: x + size * rng.normal(size=6)  # noqa: E731
+    return sk.Chain.from_dh(p(t.a), p(t.alpha), p(t.d), p(t.theta_offset), t.joint_types,
+                            convention=t.convention, base=t.base, tool=t.tool)
+
+
+@pytest.mark.parametrize("name", CALIBRATED_BASES)
+def test_calibrated_arms_complete(name):
+    """DH perturbed by N(0, size^2) in every parameter (a calibrated arm near a closed-form
+    family): the generating q is found in every one of 2 000 poses per size."""
+    rng = np.random.default_rng(9005)
+    for size in CALIBRATION_SIZES:
+        chain = _calibrated(name, size, rng)
+        reach = _reach(chain)
+        Q = rng.uniform(-np.pi, np.pi, (2000, 6))
+        sols, index = ik.solve_batch(chain, np.array([chain.fk(q) for q in Q]), limits=False)
+        counts = np.bincount(index, minlength=len(Q))
+        starts = np.r_[0, np.cumsum(counts)[:-1]]
+        for i, q in enumerate(Q):
+            S = sols[starts[i]:starts[i] + counts[i]]
+            assert len(S) and _wrapped(S - q).max(axis=1).min() <= 1e-6, (name, size, q)
+        for i in rng.choice(len(Q), 50, replace=False):
+            T = chain.fk(Q[i])
+            for s in sols[starts[i]:starts[i] + counts[i]]:
+                assert _pose_error(chain, s, T, reach) <= 2e-10
+
+
+def test_issue_calibrated_puma_case():
+    """The issue's pose: PUMA DH plus 1e-4 N(0, 1) from default_rng(9005), no solution before."""
+    t = robots.dh_table("puma560")
+    rng = np.random.default_rng(9005)
+    p = lambda x: x + 1e-4 * rng.normal(size=6)  # noqa: E731
+    chain = sk.Chain.from_dh(p(t.a), p(t.alpha), p(t.d), p(t.theta_offset), t.joint_types)
+    q = np.array([1.78373, 1.07724, -1.54130, 2.41543, -0.36773, 1.74541])
+    _check_pose(chain, q, ik.solve(chain, chain.fk(q), limits=False), _reach(chain))
+
+
+@pytest.mark.parametrize("name", ("puma560", "ur5", "kuka_kr16", "abb_irb140"))
+def test_elimination_agrees_with_the_closed_form(name):
+    """Arms with a closed-form family have some regular grouping too: the elimination is then an
+    independent check of the closed form."""
+    chain = robots.get(name)
+    g = ik.General6R(chain)
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(-np.pi, np.pi, (60, 6)):
+        T = chain.fk(q)
+        A, B = g.solve(T), ik.solve(chain, T, limits=False)
+        assert len(A) == len(B), q
+        for s in A:
+            assert _wrapped(B - s).max(axis=1).min() <= 1e-6
+
+
+# ---- singular configurations with joint limits on: a solution inside the limits exists => one is returned
+
+FAMILY_ARMS = [n for n in robots.names() if ik.classify(robots.get(n)).family != "none"]
+# (the wrist of each lines up axes 4 and 6 at theta5 = -offset or pi - offset, inside joint 5's limits)
+
+
+def _wrist_singular_q5(name, chain):
+    """The joint-5 values inside the limits where axes 4 and 6 line up exactly: -offset or
+    pi - offset of the DH table's theta5 (checked on the space Jacobian)."""
+    off = robots.dh_table(name).theta_offset[4]
+    out = []
+    for t in (-off, np.pi - off):
+        t = np.angle(np.exp(1j * t))
+        q = np.zeros(6)
+        q[4] = t
+        J = chain.jacobian_space(q)
+        if np.linalg.norm(np.cross(J[:3, 3], J[:3, 5])) < 1e-12 and chain.lower[4] <= t <= chain.upper[4]:
+            out.append(t)
+    return out
+
+
+def _inside(chain, S):
+    return np.all(S >= chain.lower - 1e-12) and np.all(S <= chain.upper + 1e-12)
+
+
+@pytest.mark.parametrize("name", FAMILY_ARMS)
+def test_wrist_singular_under_limits(name):
+    """theta5 where axes 4 and 6 align (0 or pi from the wrist's zero): with the arm's limits on,
+    q (inside them) generates the pose, so a row must come back: inside the limits, verified,
+    flagged, with theta4 + theta6 (or the difference) of q's branch; also with q_ref far away."""
+    chain = robots.get(name)
+    reach = _reach(chain)
+    rng = np.random.default_rng(55)
+    singular = _wrist_singular_q5(name, chain)
+    assert singular, name
+    lo = np.where(np.isfinite(chain.lower), chain.lower, -np.pi)
+    hi = np.where(np.isfinite(chain.upper), chain.upper, np.pi)
+    for k in range(60):
+        q = rng.uniform(lo, hi)
+        q[4] = singular[k % len(singular)]
+        T = chain.fk(q)
+        for q_ref in (None, q, rng.uniform(lo, hi), np.full(6, 1e10)):
+            S, flags, why = ik.solve(chain, T, q_ref=q_ref, return_flags=True, explain=True)
+            assert len(S), (name, q, q_ref, why)
+            assert _inside(chain, S)
+            for s in S:
+                assert _pose_error(chain, s, T, reach) <= 2e-10, (name, q, s)
+            # q's branch: joints 1, 2, 3, 5 of q, theta4 and theta6 along the self-motion (with axes 2, 3,
+            # 4 and 6 parallel, a UR arm's planar joints 2, 3, 4 and 6 all move along it)
+            fixed = [0, 4] if ik.classify(chain).family == "three_parallel" else [0, 1, 2, 4]
+            assert _wrapped(S[:, fixed] - q[fixed]).max(axis=1).min() <= 1e-6, (name, q, q_ref, S)
+            fi = why.free_intervals[(flags & 1).astype(bool)]
+            j = why.free_joint
+            rows = S[(flags & 1).astype(bool)]
+            assert np.all(fi[:, 0] <= rows[:, j] + 1e-9) and np.all(rows[:, j] <= fi[:, 1] + 1e-9)
+
+
+POSITION_SINGULAR_ARMS = ("kuka_kr16", "abb_irb140")
+
+
+def _centre_on_axis1(chain, q, rng):
+    """q with joint 2 moved so that the wrist centre lies on axis 1 (brentq on its signed distance
+    in the arm's plane), or None."""
+    from scipy.optimize import brentq
+
+    def signed(q2):
+        qq = q.copy()
+        qq[1] = q2
+        J = chain.jacobian_space(qq)
+        w4, v4, w5, v5 = J[:3, 3], J[3:, 3], J[:3, 4], J[3:, 4]
+        n = np.cross(w4, w5)
+        p4, p5 = np.cross(w4, v4), np.cross(w5, v5)   # points of the axes (|w| = 1)
+        # the meeting point of axes 4 and 5 (the wrist centre)
+        A = np.array([w4, -w5]).T
+        t = np.linalg.lstsq(A, p5 - p4, rcond=None)[0]
+        c = p4 + t[0] * w4
+        w1, v1 = J[:3, 0], J[3:, 0]
+        p1 = np.cross(w1, v1)
+        d = (c - p1) - ((c - p1) @ w1) * w1
+        e = np.cross(w1, [0.0, 0.0, 1.0]) if abs(w1[2]) < 0.9 else np.cross(w1, [1.0, 0.0, 0.0])
+        x = np.array([np.cos(q[0]), np.sin(q[0]), 0.0])
+        return d @ x if abs(w1 @ [0, 0, 1]) > 0.9 else d @ e
+
+    grid = np.linspace(chain.lower[1], chain.upper[1], 200)
+    vals = [signed(g) for g in grid]
+    roots = [brentq(signed, a, b, xtol=1e-15) for a, b, fa, fb in zip(grid, grid[1:], vals, vals[1:]) if fa * fb < 0]
+    if not roots:
+        return None
+    out = q.copy()
+    out[1] = roots[rng.integers(len(roots))]
+    return out
+
+
+@pytest.mark.parametrize("name", POSITION_SINGULAR_ARMS)
+def test_wrist_centre_on_axis_1_under_limits(name):
+    """The wrist centre on axis 1 (q1 free), also together with theta5 at its singular value: a
+    row inside the limits is returned (q1 moved off q_ref's / 0 when that puts a joint outside)."""
+    chain = robots.get(name)
+    reach = _reach(chain)
+    rng = np.random.default_rng(77)
+    singular5 = _wrist_singular_q5(name, chain)
+    done = 0
+    for k in range(200):
+        q = rng.uniform(chain.lower, chain.upper)
+        if k % 3 == 0:
+            q[4] = singular5[0]
+        q = _centre_on_axis1(chain, q, rng)
+        if q is None or not np.all((q >= chain.lower) & (q <= chain.upper)):
+            continue
+        T = chain.fk(q)
+        for q_ref in (None, rng.uniform(chain.lower, chain.upper)):
+            S, flags = ik.solve(chain, T, q_ref=q_ref, return_flags=True)
+            assert len(S), (name, q.tolist(), q_ref)
+            assert _inside(chain, S) and np.any(flags & 2)
+            for s in S:
+                assert _pose_error(chain, s, T, reach) <= 2e-10
+        done += 1
+    assert done >= 30
+
+
+def test_issue_singular_examples():
+    c = robots.get("stanford_arm")
+    q = np.array([0.4890695358459909, -2.3475437432423525, 0.7318215172848277, -0.6536143353835429, 0.0,
+                  -2.444068905153734])
+    assert len(ik.solve(c, c.fk(q))) >= 1
+    c = robots.get("abb_irb140")
+    q = np.array([-1.9218393168762489, -0.0021318000799873697, -1.7518787411314434, -2.8697706061220085,
+                  1.9346419642276236, 0.9968706395133022])
+    S = ik.solve(c, c.fk(q))
+    assert len(S) >= 1 and _inside(c, S)
+    c = robots.get("ur5")
+    q = np.array([-2.488289261036474, -4.7888859868347495, -5.192472053875274, 3.685698033719037, np.pi,
+                  -5.575155040074383])
+    T = c.fk(q)
+    for s in ik.solve(c, T, limits=False):
+        assert _pose_error(c, s, T, _reach(c)) <= 2e-10
+
+
+# ---- the contract as a property: random arms, poses, limits and q_ref
+
+from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
+
+PROPERTY_ARMS = [robots.get(n) for n in ("puma560", "ur5", "kuka_kr16", "abb_irb140", "general_6r")] + \
+    [arm(n) for n in ARMS]
+
+
+@settings(max_examples=300, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(k=st.integers(0, len(PROPERTY_ARMS) - 1), seed=st.integers(0, 2**32 - 1), limits=st.booleans(),
+       ref=st.sampled_from(["none", "random", "huge", "q"]), copies=st.booleans())
+def test_solve_contract_property(k, seed, limits, ref, copies):
+    """Soundness (every row reproduces the pose, inside the limits when they are on) and
+    completeness (the generating q, modulo 2 pi, when it is inside the limits and not singular)."""
+    chain = PROPERTY_ARMS[k]
+    rng = np.random.default_rng(seed)
+    q = _sample_q(chain, rng, 1)[0]
+    T = chain.fk(q)
+    q_ref = {"none": None, "random": rng.uniform(-7, 7, 6), "huge": np.full(6, 1e10) * rng.choice([-1, 1], 6),
+             "q": q}[ref]
+    S = ik.solve(chain, T, q_ref=q_ref, limits=limits, all_copies=copies)
+    reach = _reach(chain)
+    for s in S:
+        assert _pose_error(chain, s, T, reach) <= 2e-10
+    if limits:
+        assert _inside(chain, S)
+    if np.linalg.svd(chain.jacobian_space(q))[1][-1] > 1e-6:
+        assert len(S) and _wrapped(S - q).max(axis=1).min() <= 1e-6
+    B, idx = ik.solve_batch(chain, T[None], limits=limits, all_copies=copies)
+    assert len(B) == len(S)
+
+
+def test_solve_batch_with_threads_that_cannot_start(tmp_path):
+    """A process whose address space cannot hold another thread's stack: solve_batch runs the
+    poses on the threads it has (here the calling one) and gives the same rows."""
+    import subprocess
+    import sys
+    script = tmp_path / "limited.py"
+    script.write_text(
+        "import resource, numpy as np\n"
+        "from screwkit import ik, robots\n"
+        "c = robots.get('puma560')\n"
+        "Ts = c.fk_batch(np.random.default_rng(1).uniform(-3, 3, (50, 6)))\n"
+        "ref, ri = ik.solve_batch(c, Ts, num_threads=1)\n"
+        "used = int(open('/proc/self/statm').read().split()[0]) * resource.getpagesize()\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (used + (4 << 20), resource.RLIM_INFINITY))\n"
+        "S, idx = ik.solve_batch(c, Ts, num_threads=64)\n"
+        "assert np.array_equal(idx, ri) and np.array_equal(S, ref), 'different rows'\n"
+        "print('ok')\n")
+    res = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0 and res.stdout.strip() == "ok", res.stderr[-2000:]
