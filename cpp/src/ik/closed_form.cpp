@@ -502,16 +502,15 @@ std::string not_solvable_reason(const Chain& chain, const std::string& general_w
   const int n = chain.dof();
   int rank = 0;
   std::uint64_t state = 0x2545F4914F6CDD1Dull;
+  const double scale = geometry(chain).scale;
   for (int trial = 0; trial < 4; ++trial) {
     Eigen::VectorXd q(n);
     for (int j = 0; j < n; ++j) {
       state = state * 6364136223846793005ull + 1442695040888963407ull;
       q[j] = (static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0) * M_PI;
     }
-    const Jacobian J = chain.jacobian_space(q);
-    const Geometry g = geometry(chain);
-    Eigen::MatrixXd Jn = J;
-    Jn.bottomRows<3>() /= g.scale;  // lengths in units of the arm's size
+    Eigen::MatrixXd Jn = chain.jacobian_space(q);
+    Jn.bottomRows<3>() /= scale;  // lengths in units of the arm's size
     const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jn).singularValues();
     int r = 0;
     for (int i = 0; i < sv.size(); ++i) r += sv[i] > 1e-9 * sv[0];
@@ -1074,7 +1073,7 @@ bool ClosedFormIK::verify_and_refine(const Mat4& T, double* q, int fixed) const 
 
 namespace {
 
-/// Sorts rows (6 each, with their flags and free intervals when given) by distance to q_ref:
+/// Sorts rows (6 each, with their flags and free intervals when given) by distance to q_ref, ties in order:
 /// O(k log k), the permutation in a stack buffer for up to 256 rows (the heap beyond).
 void sort_rows(double* out, std::uint8_t* flags, double* free_interval, int k, const double* q_ref) {
   constexpr int kStack = 256;
@@ -1087,7 +1086,7 @@ void sort_rows(double* out, std::uint8_t* flags, double* free_interval, int k, c
     for (int j = 0; j < 6; ++j) s += (out[6 * r + j] - q_ref[j]) * (out[6 * r + j] - q_ref[j]);
     key[r] = {s, r};
   }
-  std::stable_sort(key, key + k);
+  std::sort(key, key + k);  // ties by row index: the order found (std::stable_sort would allocate)
   // apply the permutation in place, cycle by cycle (row r receives row key[r].second)
   for (int start = 0; start < k; ++start) {
     if (key[start].second < 0) continue;
