@@ -121,6 +121,10 @@ CXX_ID="$("$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$BUILD_DIR/CMakeCache.tx
     (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_general_6r.py" --cxx-json "$BUILD_DIR/bench_general_6r.json" --markdown) \
       || echo "- **bench_general_6r.py exited with status $?**"
     echo
+    echo "## General 6R IK — special-geometry (commercial) and calibrated arms (\`bench_special_6r.py\`)"
+    echo
+    (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_special_6r.py" --markdown) || echo "- **bench_special_6r.py exited with status $?**"
+    echo
   fi
   if has motion; then
     echo "## Interpolated motions and path-following IK — C++ (\`bench_motion\`)"
