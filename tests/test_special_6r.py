@@ -257,6 +257,30 @@ def _inside(chain, S):
     return np.all(S >= chain.lower - 1e-12) and np.all(S <= chain.upper + 1e-12)
 
 
+def _check_free_intervals(chain, T, S, flags, why, reach):
+    """Each wrist-singular row's reported theta4 interval holds the row, and the row moved to
+    either end along its self-motion (theta4 + delta, theta6 -/+ delta) still reproduces T with
+    every joint inside the limits (found in review: the interval was computed modulo 2 pi)."""
+    j = why.free_joint
+    k = 5 if j == 3 else 0  # the joint that moves with it (the reversed-chain family: joints 2, 0)
+    for s, f, (lo, hi) in zip(S, flags, why.free_intervals):
+        if not f & 1:
+            assert np.isnan(lo) and np.isnan(hi)
+            continue
+        assert lo <= s[j] + 1e-9 and s[j] <= hi + 1e-9
+        for end in (lo, hi):
+            if not np.isfinite(end):
+                continue
+            for sign in (1.0, -1.0):  # theta6 moves by -sigma delta; the pose tells which sign
+                m = s.copy()
+                m[j], m[k] = end, s[k] - sign * (end - s[j])
+                if _pose_error(chain, m, T, reach) <= 1e-9:
+                    assert _inside(chain, m[None]), (s, m, lo, hi)
+                    break
+            else:
+                raise AssertionError(f"the row moved to its interval's end {end} leaves the pose: {s}")
+
+
 @pytest.mark.parametrize("name", FAMILY_ARMS)
 def test_wrist_singular_under_limits(name):
     """theta5 where axes 4 and 6 align (0 or pi from the wrist's zero): with the arm's limits on,
@@ -283,10 +307,9 @@ def test_wrist_singular_under_limits(name):
             # 4 and 6 parallel, a UR arm's planar joints 2, 3, 4 and 6 all move along it)
             fixed = [0, 4] if ik.classify(chain).family == "three_parallel" else [0, 1, 2, 4]
             assert _wrapped(S[:, fixed] - q[fixed]).max(axis=1).min() <= 1e-6, (name, q, q_ref, S)
-            fi = why.free_intervals[(flags & 1).astype(bool)]
-            j = why.free_joint
-            rows = S[(flags & 1).astype(bool)]
-            assert np.all(fi[:, 0] <= rows[:, j] + 1e-9) and np.all(rows[:, j] <= fi[:, 1] + 1e-9)
+            _check_free_intervals(chain, T, S, flags, why, reach)
+        S, flags, why = ik.solve(chain, T, return_flags=True, explain=True, all_copies=True, max_solutions=64)
+        _check_free_intervals(chain, T, S, flags, why, reach)
 
 
 POSITION_SINGULAR_ARMS = ("kuka_kr16", "abb_irb140")
@@ -400,6 +423,24 @@ def test_solve_contract_property(k, seed, limits, ref, copies):
         assert len(S) and _wrapped(S - q).max(axis=1).min() <= 1e-6
     B, idx = ik.solve_batch(chain, T[None], limits=limits, all_copies=copies)
     assert len(B) == len(S)
+
+
+def test_batch_cap_with_threads():
+    """max_solutions in solve_batch on several threads (found in review: poses capped in the first
+    pass and others overflowing made the retry too small): the first rows of solve() per pose."""
+    c = robots.get("puma560")
+    solver = ik.Solver(c)
+    Ts = c.fk_batch(np.random.default_rng(0).uniform(-3, 3, (400, 6)))
+    for cap in (1, 2, 3):
+        for threads in (1, 2, 0):
+            S, idx = ik.solve_batch(c, Ts, num_threads=threads, max_solutions=cap)
+            for i in range(0, 400, 7):
+                ref = solver.solve(Ts[i], None, True, False, cap)[0]
+                assert np.array_equal(S[idx == i], ref) and len(ref) <= cap
+    ur = robots.get("ur5")  # every copy (64 per branch), capped
+    Tu = ur.fk_batch(np.random.default_rng(1).uniform(-3, 3, (50, 6)))
+    S, idx = ik.solve_batch(ur, Tu, num_threads=2, all_copies=True, max_solutions=5)
+    assert np.all(np.bincount(idx, minlength=50) == 5)
 
 
 def test_solve_batch_with_threads_that_cannot_start(tmp_path):

@@ -162,7 +162,7 @@ void bind_ik(py::module_& m) {
            arg("chain"), arg("method") = "determinant", arg("eliminate") = py::none(),
            "method: 'determinant' (det M(θ3) as a degree-8 trigonometric polynomial, roots on the circle) or "
            "'eigenvalues' (the 24 × 24 companion / QZ eigenproblem of M(x3)). eliminate: the joint (0-based) "
-           "whose angle the grouping eliminates (None: the first regular grouping, joint 5 first).")
+           "whose angle the grouping eliminates (None: the best-conditioned regular grouping).")
       .def_property_readonly(
           "roles",
           [](const ik::General6R& g) {

@@ -34,7 +34,9 @@ Singular poses: at θ5 = 0 or π (wrist axes 4 and 6 aligned) one representative
 returned, moved along the branch's self-motion (θ4 + δ, θ6 ∓ δ) so that every joint is inside its
 limits when one can be: θ4 nearest ``q_ref`` (else the middle of the feasible interval, which
 ``explain=True`` reports); with the wrist centre on the first axis, q1 is taken from ``q_ref``
-(else 0); double roots (arm stretched) are returned once.
+(else 0) and, when that puts a joint outside its limits (or without ``q_ref`` and with joint 1
+limited), moved to the feasible q1 nearest ``q_ref``'s, else the middle of the widest feasible arc;
+double roots (arm stretched) are returned once.
 
 Poses must be rigid transforms whose rotation is orthonormal to 1e-6; else ValueError.
 """
@@ -71,7 +73,8 @@ class Diagnosis:
     unlimited solutions have joint j (0-based) outside its limits, {j: count};
     ``free_joint`` and ``free_intervals``: for the returned rows flagged wrist-singular, the joint
     (0-based) that is free there and its interval (k, 2) over which the row, moved along its
-    self-motion, keeps every joint inside the limits (NaN for the other rows)."""
+    self-motion (θ4 + δ, θ6 ∓ δ), keeps joints 4 and 6 inside their limits (±inf without limits,
+    a point when the wrist is only nearly singular; NaN for the other rows)."""
 
     status: str
     message: str
@@ -128,7 +131,11 @@ def solve(chain: Chain, T, q_ref=None, limits: bool = True, return_flags: bool =
 def _cap(max_solutions: Optional[int]) -> int:
     if max_solutions is None:
         return 0
-    if int(max_solutions) != max_solutions or max_solutions < 1:
+    try:
+        ok = int(max_solutions) == max_solutions and max_solutions >= 1
+    except (TypeError, ValueError, OverflowError):
+        ok = False
+    if not ok:
         raise ValueError(f"max_solutions must be a positive integer or None, got {max_solutions!r}")
     return int(max_solutions)
 

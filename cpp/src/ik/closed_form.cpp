@@ -1140,18 +1140,19 @@ int intersect_arcs(const Arc& A, const Arc& B, double (*piece)[2]) noexcept {
 
 }  // namespace
 
-bool ClosedFormIK::wrist_within_limits(const Mat4& T, double* q, bool keep, double* free) const {
+bool ClosedFormIK::wrist_within_limits(const Mat4& T, double* q, bool keep, double* sigma_out) const {
   // At a singular wrist the current axes of joints 4 and 6 are one line, S4 = σ S6, so
   // q + δ (e4 − σ e6) is a motion of the arm that keeps the pose (e^{δ S4} e^{−σδ S6} = I, and S6
   // stays put under the rotation about its own line). δ is chosen so that joints 4 and 6 are both
   // inside their limits: δ = 0 when it is so (keep: θ4 came from q_ref), else the nearest such δ;
-  // without q_ref the middle of the feasible arc. `free` gets θ4's range on that arc.
+  // without q_ref the middle of the feasible arc. *sigma_out gets σ (left 0 when only nearly singular).
   const Eigen::Map<const Eigen::Matrix<double, 6, 1>> qv(q);
   const Jacobian J = chain_.jacobian_space(qv);
   const Vec3 w4 = J.col(3).head<3>(), w6 = J.col(5).head<3>();
   const double sigma = w4.dot(w6) > 0.0 ? 1.0 : -1.0;
   if ((w4 - sigma * w6).norm() > 1e-9 || (J.col(3).tail<3>() - sigma * J.col(5).tail<3>()).norm() > 1e-9 * scale_)
     return true;  // only nearly singular: the representative as it is (its joints are not free)
+  *sigma_out = sigma;
   const Arc a4 = arc_of(q[3], 1.0, chain_.lower()[3], chain_.upper()[3]);
   const Arc a6 = arc_of(q[5], -sigma, chain_.lower()[5], chain_.upper()[5]);
   double piece[2][2];
@@ -1159,7 +1160,6 @@ bool ClosedFormIK::wrist_within_limits(const Mat4& T, double* q, bool keep, doub
   if (np == 0) return false;
   if (!(a4.len < kTwoPi) && !(a6.len < kTwoPi)) return true;  // no limit binds: θ4 as chosen
   double delta = 0.0, best = HUGE_VAL;
-  int chosen = 0;
   for (int k = 0; k < np; ++k) {
     // the piece's δ nearest 0 (mod 2π), or its middle
     const double lo = piece[k][0], hi = piece[k][1];
@@ -1174,14 +1174,13 @@ bool ClosedFormIK::wrist_within_limits(const Mat4& T, double* q, bool keep, doub
       d = 0.5 * (lo + hi);
       cost = -(hi - lo);  // the longest piece
     }
-    if (cost < best) best = cost, delta = d, chosen = k;
+    if (cost < best) best = cost, delta = d;
   }
   double moved[6];
   std::copy(q, q + 6, moved);
   moved[3] += delta, moved[5] -= sigma * delta;
   if (!detail::refine_on_fk(chain_, T, moved, 3, scale_, 3, 1e-6)) return true;  // rounding aside, exact
   std::copy(moved, moved + 6, q);
-  free[0] = q[3] - (delta - piece[chosen][0]), free[1] = q[3] + (piece[chosen][1] - delta);
   return true;
 }
 
@@ -1351,19 +1350,31 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     kept_loose[nkept] = loose;
     std::copy(q, q + n, kept[nkept++]);
     // the free angle's interval (−∞, ∞ without limits); at a singular wrist inside the limits
-    double free[2] = {-HUGE_VAL, HUGE_VAL};
-    if (opt.limits && (raw[i].flags & kWristSingular) && !wrist_within_limits(T, q, opt.q_ref != nullptr, free))
+    double sigma = 0.0;  // S4 = σ S6 at a singular wrist (0: only nearly singular, θ4 not free)
+    if (opt.limits && (raw[i].flags & kWristSingular) && !wrist_within_limits(T, q, opt.q_ref != nullptr, &sigma))
       continue;  // no representative of the branch has every joint inside its limits
-    auto put_free = [&](int row, double q4) {
+    // θ4's range along the self-motion (θ4 + δ, θ6 − σδ) of the row as written: inside joint 4's
+    // limits with θ6 inside joint 6's (the whole line without limits)
+    auto put_free = [&](int row, double q4, double q6) {
       if (!free_interval) return;
-      free_interval[2 * row] = (raw[i].flags & kWristSingular) ? q4 - (q[3] - free[0]) : NAN;
-      free_interval[2 * row + 1] = (raw[i].flags & kWristSingular) ? q4 + (free[1] - q[3]) : NAN;
+      double lo = NAN, hi = NAN;
+      if (raw[i].flags & kWristSingular) {
+        lo = hi = q4;
+        if (!opt.limits) {
+          lo = -HUGE_VAL, hi = HUGE_VAL;
+        } else if (sigma != 0.0) {
+          const double l4 = chain_.lower()[3], h4 = chain_.upper()[3], l6 = chain_.lower()[5], h6 = chain_.upper()[5];
+          lo = std::max(l4, sigma > 0.0 ? q4 + q6 - h6 : q4 + l6 - q6);
+          hi = std::min(h4, sigma > 0.0 ? q4 + q6 - l6 : q4 + h6 - q6);
+        }
+      }
+      free_interval[2 * row] = lo, free_interval[2 * row + 1] = hi;
     };
     if (!opt.limits) {
       if (count < capacity) {
         std::copy(q, q + n, out + count * n);
         if (flags) flags[count] = raw[i].flags;
-        put_free(count, q[3]);
+        put_free(count, q[3], q[5]);
       }
       ++count;
       continue;
@@ -1407,7 +1418,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       if (count < capacity) {
         for (int j = 0; j < n; ++j) out[count * n + j] = cand[j][idx[j]];
         if (flags) flags[count] = raw[i].flags;
-        put_free(count, cand[3][idx[3]]);
+        put_free(count, cand[3][idx[3]], cand[5][idx[5]]);
       }
       ++count;
       int j = n - 1;
@@ -1417,8 +1428,9 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
   }
   const int written = std::min(count, capacity);
   if (opt.q_ref && written > 1) sort_rows(out, flags, free_interval, written, opt.q_ref);
-  // the cap once every row fits (else the total tells the caller the room the sorted rows need)
-  if (opt.max_solutions > 0 && count <= capacity) count = std::min(count, opt.max_solutions);
+  // the cap: without q_ref the first rows found; with it the nearest, once every row fits (else the
+  // total tells the caller the room the sorted rows need)
+  if (opt.max_solutions > 0 && (count <= capacity || !opt.q_ref)) count = std::min(count, opt.max_solutions);
   return count;
 }
 

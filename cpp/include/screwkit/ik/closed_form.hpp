@@ -40,7 +40,7 @@ Classification classify(const Chain& chain, double tol = 1e-9);
 /// "θ4" is joint 3, "θ5" joint 2 and "q1" joint 6 of the chain).
 enum SolutionFlag : std::uint8_t {
   kWristSingular = 1,     ///< θ5 at 0 or π: only θ4 ± θ6 is determined (θ4 from q_ref, else 0, moved into the limits)
-  kPositionSingular = 2,  ///< the wrist centre on joint 1's axis: q1 from q_ref, else 0, moved to put the joints inside the limits
+  kPositionSingular = 2,  ///< the wrist centre on joint 1's axis: q1 from q_ref (else 0), with limits moved to the feasible q1 nearest it (without q_ref and joint 1 limited: the middle of the widest feasible arc)
 };
 
 struct SolveOptions {
@@ -49,8 +49,9 @@ struct SolveOptions {
   /// With limits: every 2π copy of each joint inside them (false: each branch once, each joint in
   /// the copy nearest q_ref, else nearest the middle of its limits).
   bool all_copies = false;
-  /// > 0: at most this many rows (with q_ref, the nearest), once all the rows fit in the capacity
-  /// (when they do not, the total is returned as without it, to size the buffer)
+  /// > 0: at most this many rows: without q_ref the first found; with q_ref the nearest, once all
+  /// the rows fit in the capacity (when they do not, the total is returned as without the cap, to
+  /// size the buffer: a batch with q_ref and a cap needs room for every row of a pose)
   int max_solutions = 0;
 };
 
@@ -85,8 +86,9 @@ class ClosedFormIK {
   /// the count exceeds `capacity`, the first `capacity` found are the ones written and sorted). Writes at most `capacity` rows to
   /// `out` (and flags, if given) and returns the total number found (0: unreachable).
   /// `free_interval` (2 per row, if given): for a wrist-singular row the range of θ4 (the free
-  /// angle) over which the branch, moved along its self-motion, keeps every joint inside the
-  /// limits (±∞ when none binds); NaN for other rows. At a singular wrist with limits, the row is
+  /// angle) over which the row as written, moved along its self-motion (θ4 + δ, θ6 ∓ δ), keeps
+  /// joints 4 and 6 inside their limits (±∞ without limits; [θ4, θ4] when the wrist is only
+  /// nearly singular); NaN for other rows. At a singular wrist with limits, the row is
   /// the representative inside the limits nearest q_ref's θ4, else the middle of that range, and a
   /// branch with none inside them is dropped. A non-finite T gives 0 rows.
   int solve(const Mat4& T, double* out, int capacity, const SolveOptions& options = {},
@@ -119,7 +121,7 @@ class ClosedFormIK {
   // true when fk(q) then matches T to 1e-10.
   bool verify_and_refine(const Mat4& T, double* q, int fixed) const;
   // a wrist-singular row moved along its self-motion into the limits (false: impossible)
-  bool wrist_within_limits(const Mat4& T, double* q, bool keep, double* free) const;
+  bool wrist_within_limits(const Mat4& T, double* q, bool keep, double* sigma_out) const;
   // some 2π copy of every joint inside the limits (θ4, θ6 of a singular wrist: along their self-motion)
   bool inside_limits(const double* q, std::uint8_t flags) const;
   // a position-singular raw row i (q1 free) re-solved with q1 moved to put every joint inside the limits
