@@ -86,7 +86,8 @@ def test_random_general_arms():
 
 def test_methods():
     chain = dh_chain([0.3, 1, 0, 1.5, 0, 0], [np.pi / 2, 1, np.pi / 2, 1, np.pi / 2, 1], [0, 0, 0.2, 0, 0, 0])
-    assert ik.General6R(chain).method == "determinant"
+    assert ik.General6R(chain).method == "determinant"  # 'auto' resolved: this arm's roots are resolved
+    assert ik.General6R(chain, method="determinant").method == "determinant"
     assert ik.General6R(chain, method="eigenvalues").method == "eigenvalues"
     with pytest.raises(ValueError, match="method"):
         ik.General6R(chain, method="qz")

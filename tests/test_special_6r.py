@@ -217,6 +217,26 @@ def test_issue_calibrated_puma_case():
     _check_pose(chain, q, ik.solve(chain, chain.fk(q), limits=False), _reach(chain))
 
 
+def test_automatic_method_agrees_with_both():
+    """method='auto' picks the eigenvalues where the determinant cannot resolve most roots (a PUMA
+    calibrated by 1e-6: the grouping kept is close to one that is degenerate on the nominal arm,
+    det M is nearly flat), the determinant on a generic arm; on both the three methods give the same
+    solution sets, each with its generating q."""
+    rng = np.random.default_rng(41)
+    cases = [(_calibrated("puma560", 1e-6, rng), "eigenvalues"), (robots.general_6r(), "determinant")]
+    for chain, expected in cases:
+        auto = ik.General6R(chain)
+        assert auto.method == expected
+        others = [ik.General6R(chain, method=m, eliminate=auto.roles[5]) for m in ("determinant", "eigenvalues")]
+        reach = _reach(chain)
+        for q in rng.uniform(-np.pi, np.pi, (40, 6)):
+            S = auto.solve(chain.fk(q))
+            _check_pose(chain, q, S, reach)
+            for g in others:
+                R = g.solve(chain.fk(q))
+                assert len(R) == len(S) and all(_wrapped(R - s).max(axis=1).min() <= 1e-7 for s in S), g.method
+
+
 @pytest.mark.parametrize("name", ("puma560", "ur5", "kuka_kr16", "abb_irb140"))
 def test_elimination_agrees_with_the_closed_form(name):
     """Arms with a closed-form family have some regular grouping too: the elimination is then an

@@ -143,9 +143,10 @@ void bind_ik(py::module_& m) {
   py::class_<ik::General6R>(m, "General6R", "General 6R inverse kinematics by Raghavan–Roth elimination.")
       .def(py::init([](const Chain& c, const std::string& method, py::object eliminate) {
              ik::General6RMethod m;
-             if (method == "determinant") m = ik::General6RMethod::Determinant;
+             if (method == "auto") m = ik::General6RMethod::Auto;
+             else if (method == "determinant") m = ik::General6RMethod::Determinant;
              else if (method == "eigenvalues") m = ik::General6RMethod::Eigenvalues;
-             else throw py::value_error("General6R: method must be 'determinant' or 'eigenvalues', got '" + method + "'");
+             else throw py::value_error("General6R: method must be 'auto', 'determinant' or 'eigenvalues', got '" + method + "'");
              try {
                if (eliminate.is_none()) return ik::General6R(c, m);
                const int joint = py::cast<int>(eliminate);
@@ -159,8 +160,9 @@ void bind_ik(py::module_& m) {
                throw py::value_error(e.what());
              }
            }),
-           arg("chain"), arg("method") = "determinant", arg("eliminate") = py::none(),
-           "method: 'determinant' (det M(θ3) as a degree-8 trigonometric polynomial, roots on the circle) or "
+           arg("chain"), arg("method") = "auto", arg("eliminate") = py::none(),
+           "method: 'auto' (the determinant unless a survey of 19 poses shows it unable to resolve most of this "
+           "chain's roots, as near a degenerate grouping; then the eigenvalues), 'determinant' (det M(θ3) as a degree-8 trigonometric polynomial, roots on the circle) or "
            "'eigenvalues' (the 24 × 24 companion / QZ eigenproblem of M(x3)). eliminate: the joint (0-based) "
            "whose angle the grouping eliminates (None: the best-conditioned regular grouping).")
       .def_property_readonly(
@@ -172,9 +174,12 @@ void bind_ik(py::module_& m) {
           },
           "The chain's joints (0-based) in the roles θ1 … θ6 of the elimination: θ3 from the determinant, "
           "θ4, θ5 from its null vector, θ1, θ2 from the linear solve, θ6 eliminated.")
-      .def_property_readonly("method", [](const ik::General6R& g) {
-        return g.method() == ik::General6RMethod::Determinant ? "determinant" : "eigenvalues";
-      })
+      .def_property_readonly(
+          "method",
+          [](const ik::General6R& g) {
+            return g.method() == ik::General6RMethod::Determinant ? "determinant" : "eigenvalues";
+          },
+          "The method in use: 'determinant' or 'eigenvalues' ('auto' resolved at construction).")
       .def(
           "solve",
           [](const ik::General6R& g, py::handle T) {

@@ -168,9 +168,12 @@ def general_6r(chain: Chain, T) -> np.ndarray:
     parallel pairs: a_i = 0, alpha_i = 0 or pi); the loop closure holds as well started at another
     joint or read from the tool to the base, so six groupings exist, each eliminating a different
     joint (``General6R(chain, eliminate=j)``, ``General6R.roles``). ``General6R(chain)`` keeps the
-    best conditioned of those that pass a self-check (probe poses give back their angles): one
-    whose theta3 no two solutions share, then the one with the most accurate candidates before the
-    Newton polish. Chains with a closed-form family (``classify(chain).family != 'none'``) are
+    best conditioned of those that pass a self-check (probe poses give back their angles):
+    preferably one whose theta3 no two solutions share and whose candidates are accurate before the
+    Newton polish, then, on a survey of 16 more poses, the one that misses the fewest generating
+    angles, then redoes the fewest poses by the eigenvalues (the fastest). ``method='auto'`` (the
+    default) then uses the eigenvalues directly if the determinant could not resolve three in four
+    of the survey's poses. Chains with a closed-form family (``classify(chain).family != 'none'``) are
     solved in closed form here; every other 6R chain by the elimination. This is
     ``solve(chain, T, limits=False)``."""
     return solve(chain, T, limits=False)

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 #include "../lie/atan2.hpp"
 #include "newton.hpp"
@@ -96,6 +97,14 @@ void require_6r(const Chain& chain) {
     if (t != JointType::Revolute) throw std::invalid_argument("General6R: every joint must be revolute (6R)");
 }
 
+/// The k-th point of a Weyl sequence on the 6-torus, coordinate j in [0, 1): frac(k √p_j), p_j the
+/// j-th prime (equidistributed, deterministic).
+double weyl(int k, int j) {
+  static const double alpha[6] = {std::sqrt(2.0), std::sqrt(3.0), std::sqrt(5.0), std::sqrt(7.0), std::sqrt(11.0), std::sqrt(13.0)};
+  const double x = k * alpha[j];
+  return x - std::floor(x);
+}
+
 /// Joint frames at home: z along the axis, origin on it; e^{θ S_i} = F_i Rz(θ) F_i⁻¹.
 void joint_frames(const Chain& chain, Mat4* F) {
   for (int i = 0; i < 6; ++i) {
@@ -112,23 +121,45 @@ void joint_frames(const Chain& chain, Mat4* F) {
 
 General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain), method_(method) {
   require_6r(chain);
-  // every regular grouping is tried; the one whose candidates are the most accurate before the
-  // Newton polish is kept (near a degenerate grouping, e.g. a calibrated arm near a closed-form
-  // family, the elimination is ill-conditioned: its roots drift and near-singular poses lose
-  // solutions)
+  // (1) the self-check on every grouping; the candidates are the regular ones, of those without a
+  // shared θ3 if any, and of those the accurate ones if any
+  Probe quality[kVariants];
+  for (int i = 0; i < kVariants; ++i) quality[i] = setup(variant_at(i));
+  auto rank = [](const Probe& p) { return p.regular ? (p.shared ? 2 : 0) + (p.accurate() ? 0 : 1) : 4; };
+  int top = 4;
+  for (const Probe& p : quality) top = std::min(top, rank(p));
+  if (top == 4)
+    throw std::invalid_argument(
+        "General6R: the elimination is degenerate for every grouping of the joints (it failed its self-check "
+        "with each joint eliminated in turn): the chain is not a regular 6R (e.g. coaxial or degenerate axes)");
+  // (2) the candidates on a survey of kSurvey poses (q of a Weyl sequence, spread over the torus):
+  // the one that misses the fewest generating q, then the one whose determinant resolves the most
+  // poses (a pose redone by the eigenvalues costs ~3 solves; clusters of close roots, as near
+  // symmetric geometries, make the share vary from 0 to 100% between groupings), then the most
+  // accurate. A candidate is dropped as soon as it does worse than the best so far.
+  constexpr int kSurvey = 16;
   int best = -1;
-  double best_error = kRejected;
   for (int i = 0; i < kVariants; ++i) {
-    const double e = setup(variant_at(i));
-    if (e < best_error) best_error = e, best = i;
+    if (rank(quality[i]) != top) continue;
+    fit(variant_at(i));
+    Probe& p = quality[i];
+    for (int k = 0; k < kSurvey; ++k) {
+      double q[6];
+      for (int j = 0; j < 6; ++j) q[j] = M_PI * (2.0 * weyl(k + 1, j) - 1.0);
+      probe(q, p);
+      if (best >= 0 && (p.missed > quality[best].missed ||
+                        (p.missed == quality[best].missed && p.redone > quality[best].redone)))
+        break;
+    }
+    const auto key = [](const Probe& x) { return std::make_tuple(x.missed, x.redone, x.raw_error); };
+    if (p.poses == 3 + kSurvey && (best < 0 || key(p) < key(quality[best]))) best = i;
   }
-  if (best >= 0) {
-    setup(variant_at(best));
-    return;
-  }
-  throw std::invalid_argument(
-      "General6R: the elimination is degenerate for every grouping of the joints (it failed its self-check "
-      "with each joint eliminated in turn): the chain is not a regular 6R (e.g. coaxial or degenerate axes)");
+  fit(variant_at(best));
+  // (3) the determinant, unless it could not resolve three in four of the poses (then trying it first
+  // costs more than it saves: measured 86 against 58 µs per pose on a PUMA 560 calibrated by 1e-6)
+  if (method_ == General6RMethod::Auto)
+    method_ = 4 * quality[best].redone > 3 * quality[best].poses ? General6RMethod::Eigenvalues
+                                                                 : General6RMethod::Determinant;
 }
 
 General6R::General6R(const Chain& chain, const General6RVariant& variant, General6RMethod method)
@@ -136,12 +167,19 @@ General6R::General6R(const Chain& chain, const General6RVariant& variant, Genera
   require_6r(chain);
   if (!(variant.first == 0 || variant.first == 4 || variant.first == 5))
     throw std::invalid_argument("General6R: the variant's first joint must be 0, 4 or 5");
-  if (setup(variant) >= kRejected)
+  if (!setup(variant).regular)
     throw std::invalid_argument("General6R: the elimination is degenerate for this grouping of the joints (it "
                                 "failed its self-check)");
+  if (method_ == General6RMethod::Auto) method_ = General6RMethod::Determinant;
 }
 
-double General6R::setup(const General6RVariant& variant) {
+bool General6R::Probe::accurate() const noexcept {
+  // near a grouping that is degenerate on a nearby arm (a calibrated arm near a closed-form family)
+  // the candidates drift, by 1e-8 … 1e-3 as measured, and near-singular poses lose solutions
+  return raw_error <= 1e-9;
+}
+
+void General6R::fit(const General6RVariant& variant) {
   variant_ = variant;
   variant.roles(role_);
   Mat4 F[6];
@@ -194,32 +232,43 @@ double General6R::setup(const General6RVariant& variant) {
   // Self-check: for special geometry (intersecting or parallel axes, as in Pieper and UR arms) B
   // may lose rank or the pencil be singular, and the elimination then finds nothing; three fixed
   // test poses must give back the angles that made them.
+}
+
+General6R::Probe General6R::setup(const General6RVariant& variant) {
+  fit(variant);
   const double probes[3][6] = {{0.3, -0.7, 1.1, 0.4, -1.3, 0.9}, {-2.1, 0.5, -0.4, 2.6, 0.8, -1.7}, {1.4, 2.2, -2.8, -0.9, 2.0, 0.2}};
-  double raw_error = 0.0;  // of the probes' solutions before their Newton polish
-  bool shared = false;
-  for (const auto& probe : probes) {
-    const Eigen::Map<const Eigen::Matrix<double, 6, 1>> q(probe);
-    double sols[16 * 6];
-    int k = 0;
-    try {
-      k = solve_impl(chain_.fk(q), sols, 16, &raw_error);
-    } catch (const std::runtime_error&) {
-      k = 0;
+  Probe quality;
+  for (const auto& q : probes)
+    if (!probe(q, quality)) {
+      quality.regular = false;
+      return quality;
     }
-    bool found = false;
-    for (int s = 0; s < std::min(k, 16) && !found; ++s) {
-      double d = 0.0;
-      for (int j = 0; j < 6; ++j) d = std::max(d, std::abs(std::remainder(sols[6 * s + j] - q[j], kTwoPi)));
-      found = d <= 1e-6;
-    }
-    if (!found) return kRejected;
-    // solutions sharing the determinant's angle θ3 (a symmetry of the geometry, e.g. wrist flips
-    // that keep joint 5): its roots are all double, where the null vectors are the least reliable
-    for (int s = 0; s < std::min(k, 16); ++s)
-      for (int t = s + 1; t < std::min(k, 16); ++t)
-        if (std::abs(std::remainder(sols[6 * s + role_[2]] - sols[6 * t + role_[2]], kTwoPi)) <= 1e-8) shared = true;
+  return quality;
+}
+
+bool General6R::probe(const double* q, Probe& quality) const {
+  const Eigen::Map<const Eigen::Matrix<double, 6, 1>> qv(q);
+  double sols[16 * 6];
+  int k = 0;
+  try {
+    k = std::min(solve_impl(chain_.fk(qv), sols, 16, &quality), 16);
+  } catch (const std::runtime_error&) {
+    k = 0;
   }
-  return shared ? 1.0 + raw_error : raw_error;
+  ++quality.poses;
+  bool found = false;
+  for (int s = 0; s < k && !found; ++s) {
+    double d = 0.0;
+    for (int j = 0; j < 6; ++j) d = std::max(d, std::abs(std::remainder(sols[6 * s + j] - q[j], kTwoPi)));
+    found = d <= 1e-6;
+  }
+  if (!found) ++quality.missed;
+  // solutions sharing the determinant's angle θ3 (a symmetry of the geometry, e.g. wrist flips
+  // that keep joint 5): its roots are all double, where the null vectors are the least reliable
+  for (int s = 0; s < k; ++s)
+    for (int t = s + 1; t < k; ++t)
+      if (std::abs(std::remainder(sols[6 * s + role_[2]] - sols[6 * t + role_[2]], kTwoPi)) <= 1e-8) quality.shared = true;
+  return found;
 }
 
 namespace {
@@ -447,7 +496,7 @@ int eigenvalue_roots(const Coeffs* C, double* th) {
 
 int General6R::solve(const Mat4& T, double* out, int capacity) const { return solve_impl(T, out, capacity, nullptr); }
 
-int General6R::solve_impl(const Mat4& T, double* out, int capacity, double* raw_error) const {
+int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe) const {
   // right side A Rz(−θ2) B Rz(−θ1) C (for the first grouping G3⁻¹ Rz(−θ2) G2⁻¹ Rz(−θ1) G1⁻¹ T G7⁻¹)
   // on the 16-point (θ1, θ2) grid, fitted in X12, 1; the links in units of the reach, the pose's
   // link K6⁻¹ = G1⁻¹ T G7⁻¹ (T⁻¹ for the reversed loop)
@@ -510,7 +559,10 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, double* raw_
     if (!eigen) {
       bool unresolved = false;
       nth = nth_det = determinant_roots(C, th_det, dbl_det, &unresolved);
-      if (unresolved) continue;
+      if (unresolved) {
+        if (probe) ++probe->redone;
+        continue;
+      }
       std::copy(th_det, th_det + nth, th), std::copy(dbl_det, dbl_det + nth, dbl);
     } else {
       try {
@@ -563,6 +615,7 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, double* raw_
       if (nt == 0) keep(z[0]);  // not a monomial vector in the span either: the first one alone
     }
     if (!retry) break;
+    if (probe) ++probe->redone;
   }
 
   double found[16][6];
@@ -618,13 +671,13 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, double* raw_
     // J_s(q) holds for the last joint eliminated (no column depends on θ6); else it is recomputed
     const detail::NewtonStart start{cq, sq, e == 5 ? &J : nullptr, nullptr};
     double error0 = 0.0;  // the candidate's pose error (position relative to the reach, rotation)
-    if (raw_error) {
+    if (probe) {
       const Mat4 F = chain_.fk_cos_sin(cq, sq);
       const Vec3 dw = lie::vee3(T.topLeftCorner<3, 3>() * F.topLeftCorner<3, 3>().transpose());
       error0 = std::max((T.topRightCorner<3, 1>() - F.topRightCorner<3, 1>()).norm() / scale_, dw.norm());
     }
     if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2, &start)) continue;  // kept at 1e-10
-    if (raw_error) *raw_error = std::max(*raw_error, error0);
+    if (probe) probe->raw_error = std::max(probe->raw_error, error0);
     for (double& a : q) a = wrap_angle(a);
     bool dup = false;
     for (int s = 0; s < count && !dup; ++s) {

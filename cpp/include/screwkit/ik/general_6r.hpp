@@ -10,6 +10,7 @@ namespace screwkit::ik {
 
 /// How General6R finds θ3 from the 12 × 12 matrix polynomial M (both then share the rest).
 enum class General6RMethod {
+  Auto,         ///< Determinant, unless a survey of poses shows it unable to resolve most of this chain's roots
   Determinant,  ///< det M(θ3) as a degree-8 trigonometric polynomial, interpolated and solved on the circle
   Eigenvalues,  ///< the 24 × 24 companion (or, M2 ill-conditioned, QZ) eigenvalues of M(x3), x3 = tan(θ3'/2)
 };
@@ -63,29 +64,44 @@ class General6R {
   static General6RVariant variant_at(int i) noexcept { return {i >= 3, (i % 3 == 0) ? 0 : (i % 3 == 1 ? 4 : 5)}; }
 
   /// Of the groupings for which the elimination is regular (three fixed probe poses must give back
-  /// their angles), the best conditioned: one whose θ3 no two solutions of those poses share (their
-  /// determinant's roots would all be double), and of those the one whose solutions are the most
-  /// accurate before their Newton polish. Throws std::invalid_argument unless the chain has 6
-  /// revolute joints and some grouping passes (e.g. not for coaxial or degenerate chains).
-  explicit General6R(const Chain& chain, General6RMethod method = General6RMethod::Determinant);
-  /// This grouping only; throws std::invalid_argument if it fails the self-check.
+  /// their angles), the best conditioned: preferably one whose θ3 no two solutions of those poses
+  /// share (their determinant's roots would all be double) and whose solutions are accurate to 1e-9
+  /// before their Newton polish; of those, on a survey of 16 more poses, the one that misses the
+  /// fewest, then redoes the fewest by the eigenvalues (the fastest), then the most accurate. Auto
+  /// becomes Eigenvalues if the determinant could not resolve three in four of the poses, else
+  /// Determinant. Throws std::invalid_argument unless the chain has 6 revolute joints and some
+  /// grouping passes (e.g. not for coaxial or degenerate chains).
+  explicit General6R(const Chain& chain, General6RMethod method = General6RMethod::Auto);
+  /// This grouping only (Auto: Determinant); throws std::invalid_argument if it fails the self-check.
   General6R(const Chain& chain, const General6RVariant& variant,
-            General6RMethod method = General6RMethod::Determinant);
+            General6RMethod method = General6RMethod::Auto);
 
   /// All real solutions for T (angles in (−π, π], limits not applied), at most 16, distinct to
   /// 1e-7; writes min(k, capacity) rows of 6 to out and returns k.
   int solve(const Mat4& T, double* out, int capacity) const;
 
   const Chain& chain() const noexcept { return chain_; }
+  /// Determinant or Eigenvalues (Auto is resolved by the constructor).
   General6RMethod method() const noexcept { return method_; }
   const General6RVariant& variant() const noexcept { return variant_; }
 
  private:
-  // fits the grouping's left side; returns the largest error of the probe poses' solutions
-  // before their Newton polish (plus 1 if two share θ3), kRejected if a probe's angles are not found
-  double setup(const General6RVariant& variant);
-  int solve_impl(const Mat4& T, double* out, int capacity, double* raw_error) const;
-  static constexpr double kRejected = 1e300;
+  // how a grouping does on probe poses
+  struct Probe {
+    bool regular = true;     // the self-check's poses all solved
+    bool shared = false;     // two solutions of a pose share θ3
+    int poses = 0, missed = 0;  // poses solved, and those whose generating angles were not found
+    int redone = 0;          // poses the determinant could not resolve (redone by the eigenvalues)
+    double raw_error = 0.0;  // the largest error of the solutions before their Newton polish
+    bool accurate() const noexcept;
+  };
+  // fits the grouping's left side
+  void fit(const General6RVariant& variant);
+  // fit, and the self-check (three fixed poses)
+  Probe setup(const General6RVariant& variant);
+  // solves fk(q), adds to quality; whether q is among the solutions
+  bool probe(const double* q, Probe& quality) const;
+  int solve_impl(const Mat4& T, double* out, int capacity, Probe* probe) const;
 
   Chain chain_;
   General6RVariant variant_;
