@@ -11,7 +11,9 @@ import itertools
 import numpy as np
 import pytest
 
-from screwkit import Chain, ik, poly, robots
+from screwkit import Chain, ik, robots
+
+import homotopy_oracle as oracle
 
 POS_TOL = 1e-10   # x reach
 ROT_TOL = 1e-10
@@ -93,109 +95,22 @@ def test_methods():
         ik.General6R(chain, method="qz")
 
 
-# ---- the same reduced equations, built here independently, solved by homotopy ---------------
+# ---- the same reduced equations, built independently in homotopy_oracle.py, solved by homotopy
 
 def _dh(a, alpha, d, i, c, s):
     ca, sa = np.cos(alpha[i]), np.sin(alpha[i])
     return np.array([[c, -s * ca, s * sa, a[i] * c], [s, c * ca, -c * sa, a[i] * s], [0, sa, ca, d[i]], [0, 0, 0, 1]])
 
 
-def _inv(M):
-    out = np.eye(4)
-    out[:3, :3] = M[:3, :3].T
-    out[:3, 3] = -M[:3, :3].T @ M[:3, 3]
-    return out
-
-
-def _quantities(M):
-    l, p = M[:3, 2], M[:3, 3]
-    return np.concatenate([l, p, [p @ p, p @ l], np.cross(p, l), (p @ p) * l - 2 * (p @ l) * p])
-
-
-def _prod(ca, sa, cb, sb):
-    return np.array([sa * sb, sa * cb, ca * sb, ca * cb, sa, ca, sb, cb, 1.0])
-
-
 def reduced_left(a, alpha, d, rng, phi=0.0):
-    """The left side A3 A4 A5 (DH) in (1, c3, s3) x X45 of theta_i - phi (i = 3, 4, 5), fitted from
-    random samples (least squares)."""
-    S = rng.uniform(-np.pi, np.pi, (80, 3))
-    BL = np.array([np.concatenate([_prod(np.cos(t4), np.sin(t4), np.cos(t5), np.sin(t5)) * f
-                                   for f in (1, np.cos(t3), np.sin(t3))]) for t3, t4, t5 in S])
-    YL = np.array([_quantities(_dh(a, alpha, d, 2, np.cos(t3 + phi), np.sin(t3 + phi))
-                               @ _dh(a, alpha, d, 3, np.cos(t4 + phi), np.sin(t4 + phi))
-                               @ _dh(a, alpha, d, 4, np.cos(t5 + phi), np.sin(t5 + phi))) for t3, t4, t5 in S])
-    return np.linalg.lstsq(BL, YL, rcond=None)[0].T
+    """The left side A3 A4 A5 (DH: A_i = Rz(theta_i) X_i) of the first grouping."""
+    return oracle.reduced_left([_dh(a, alpha, d, i, 1.0, 0.0) for i in (2, 3, 4)], rng, phi)
 
 
 def reduced_system(a, alpha, d, T, rng, L):
-    """Sigma(theta3) X45 = 0 (6 equations) in half-angle tangents x3, x4, x5 as polynomials: the
-    right side A2^-1 A1^-1 T A6^-1 fitted from random samples like the left side L."""
-    S2 = rng.uniform(-np.pi, np.pi, (40, 2))
-    BR = np.array([_prod(np.cos(t1), np.sin(t1), np.cos(t2), np.sin(t2)) for t1, t2 in S2])
-    T6 = T @ _inv(_dh(a, alpha, d, 5, 1.0, 0.0))
-    YR = np.array([_quantities(_inv(_dh(a, alpha, d, 1, np.cos(t2), np.sin(t2))) @ _inv(_dh(a, alpha, d, 0, np.cos(t1), np.sin(t1))) @ T6)
-                   for t1, t2 in S2])
-    R = np.linalg.lstsq(BR, YR, rcond=None)[0].T
-    A0, A1, A2 = L[:, :9].copy(), L[:, 9:18], L[:, 18:]
-    A0[:, 8] -= R[:, 8]
-    N = np.linalg.svd(R[:, :8])[0][:, 8:].T
-    S0, S1, S2m = N @ A0, N @ A1, N @ A2
-    # (1 + x3^2)(1 + x4^2)(1 + x5^2) Sigma X45: c = (1 - x^2), s = 2x, 1 = (1 + x^2) per factor
-    s_, c_, o_ = [0, 2, 0], [1, 0, -1], [1, 0, 1]
-    pairs = [(s_, s_), (s_, c_), (c_, s_), (c_, c_), (s_, o_), (c_, o_), (o_, s_), (o_, c_), (o_, o_)]
-    eqs = []
-    for r in range(6):
-        terms = {}
-        for col, (u, v) in enumerate(pairs):
-            for f3, Sk in ((o_, S0), (c_, S1), (s_, S2m)):
-                coef = Sk[r, col]
-                for i3, w3 in enumerate(f3):
-                    for i4, w4 in enumerate(u):
-                        for i5, w5 in enumerate(v):
-                            if w3 * w4 * w5:
-                                terms[(i3, i4, i5)] = terms.get((i3, i4, i5), 0.0) + coef * w3 * w4 * w5
-        eqs.append(terms)
-    return eqs
-
-
-def _as_system(eqs):
-    return [(np.array(list(t.values())), np.array(list(t.keys()))) for t in eqs]
-
-
-def _eval(terms, x):
-    return sum(c * np.prod(np.power(x, e)) for e, c in terms.items())
-
-
-def _homotopy_real(eqs, rng, phi=0.0):
-    """Real (theta3, theta4, theta5) of the 6 equations (in the half-angle tangents of theta - phi):
-    three random combinations (degree 2 in each of x3, x4, x5: 48 paths from the product start
-    system), the real endpoints kept when all 6 equations hold; and whether the chart was
-    conclusive (no path at infinity or failed, no tangent beyond 100: theta - phi near pi)."""
-    W = rng.normal(size=(3, 6))
-    combo = []
-    for w in W:
-        t = {}
-        for wk, e in zip(w, eqs):
-            for key, c in e.items():
-                t[key] = t.get(key, 0.0) + wk * c
-        combo.append(t)
-    h = poly.solve_homotopy(_as_system(combo), seed=3, start="product")
-    size = max(max(abs(c) for c in e.values()) for e in eqs)
-    real = []
-    for x, is_real in zip(h.solutions, h.real):
-        if not is_real:
-            continue
-        xr = x.real
-        scale = size * np.prod(1 + xr ** 2)
-        if max(abs(_eval(e, xr)) for e in eqs) <= 1e-7 * scale:
-            real.append(2 * np.arctan(xr) + phi)
-    conclusive = np.all(h.ends == 0) and np.all(np.abs(h.solutions) <= 100)
-    return real, conclusive
-
-
-def _angles(rows):
-    return {tuple(np.round(np.angle(np.exp(1j * np.array(r))), 6)) for r in rows}
+    """Its right side A2^-1 A1^-1 T A6^-1 = X1^-1 Rz(-theta2) X0^-1 Rz(-theta1) T X5^-1."""
+    X = [_dh(a, alpha, d, i, 1.0, 0.0) for i in range(6)]
+    return oracle.reduced_system(oracle.inv(X[1]), oracle.inv(X[0]), T @ oracle.inv(X[5]), rng, L)
 
 
 def test_solution_count_equals_homotopy_on_the_same_equations():
@@ -213,14 +128,14 @@ def test_solution_count_equals_homotopy_on_the_same_equations():
         chain = dh_chain(a, alpha, d)
         T = chain.fk(q)
         sols = ik.general_6r(chain, T)
-        real, conclusive = _homotopy_real(reduced_system(a, alpha, d, T, rng, L), rng)
-        got = _angles(real)
+        real, conclusive = oracle.homotopy_real(reduced_system(a, alpha, d, T, rng, L), rng)
+        got = oracle.angles(real)
         if not conclusive:
-            real90, _ = _homotopy_real(reduced_system(a, alpha, d, T, rng, L90), rng, np.pi / 2)
-            for r in _angles(real90):  # merged: the same solution in both charts is one
+            real90, _ = oracle.homotopy_real(reduced_system(a, alpha, d, T, rng, L90), rng, np.pi / 2)
+            for r in oracle.angles(real90):  # merged: the same solution in both charts is one
                 if not any(np.abs(np.angle(np.exp(1j * (np.array(r) - np.array(g))))).max() <= 1e-5 for g in got):
                     got.add(r)
-        return len(got), len(_angles(s[2:5] for s in sols))
+        return len(got), len(oracle.angles(s[2:5] for s in sols))
 
     rng = np.random.default_rng(6)
     cases = []
@@ -243,7 +158,6 @@ def test_closed_form_arms_go_through_the_closed_form_solver():
     rng = np.random.default_rng(8)
     for name in ("puma560", "kuka_kr16", "ur5"):
         chain = robots.get(name)
-        assert ik.General6R(chain).roles[5] in range(6)
         for _ in range(5):
             T = chain.fk(rng.uniform(-np.pi, np.pi, 6))
             np.testing.assert_array_equal(ik.general_6r(chain, T), ik.solve(chain, T, limits=False))

@@ -217,6 +217,49 @@ def test_issue_calibrated_puma_case():
     _check_pose(chain, q, ik.solve(chain, chain.fk(q), limits=False), _reach(chain))
 
 
+def test_solution_counts_equal_the_homotopy_oracle():
+    """The number of real solutions equals an independent count on a subset: the reduced equations
+    of the grouping in use, built in homotopy_oracle.py from the chain's screws, solved by homotopy
+    continuation (48 paths; the chart turned by pi/2 where a tangent is huge). The six commercial
+    arms x 6 poses, 24 random special-geometry arms x 2 and the calibrated bases at four sizes x 2;
+    both ik.solve (limits off) and the elimination's distinct (theta3, theta4, theta5) must match."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    import homotopy_oracle as oracle
+
+    rng = np.random.default_rng(77)
+    chains = [(arm(n), 6) for n in ARMS]
+    for k in range(0, 144, 6):
+        a, alpha, d, _ = _special_arm(rng, k)
+        chains.append((sk.Chain.from_dh(a, alpha, d, rng.uniform(-np.pi, np.pi, 6)), 2))
+    for name in CALIBRATED_BASES:
+        for size in (1e-8, 1e-6, 1e-3, 1e-1):
+            chains.append((_calibrated(name, size, rng), 2))
+    cases = []
+    for chain, n in chains:
+        try:
+            g = ik.General6R(chain)
+        except ValueError:
+            assert _degenerate(chain, rng)
+            continue
+        for q in rng.uniform(-np.pi, np.pi, (n, 6)):
+            cases.append((chain, g, chain.fk(q), int(rng.integers(1 << 30))))
+
+    def one(case):
+        chain, g, T, seed = case
+        r = g.roles
+        mine = oracle.angles(g.solve(T)[:, [r[2], r[3], r[4]]])
+        return oracle.count_for_grouping(chain, T, r, np.random.default_rng(seed)), len(mine), len(
+            ik.solve(chain, T, limits=False))
+
+    with ThreadPoolExecutor(2) as pool:
+        results = list(pool.map(one, cases))
+    bad = [(i, r) for i, r in enumerate(results) if not r[0] == r[1] == r[2]]
+    assert not bad, bad[:5]
+    counts = [r[0] for r in results]
+    assert len(counts) >= 100 and max(counts) >= 12 and min(counts) <= 4  # not a vacuous agreement
+
+
 def test_automatic_method_agrees_with_both():
     """method='auto' picks the eigenvalues where the determinant cannot resolve most roots (a PUMA
     calibrated by 1e-6: the grouping kept is close to one that is degenerate on the nominal arm,
