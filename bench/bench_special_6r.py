@@ -8,14 +8,20 @@ Per arm: the poses fk(q), q uniform inside the limits (numpy default_rng(seed), 
 time plus one Python call per batch (the per-pose C++ cost); "Python" is one ik.solve call per
 pose (median over interleaved rounds, screwkit._timing). A solution is exact when it reproduces T
 to 1e-10 (position relative to the reach, rotation in rad); "found" is the fraction of poses
-whose generating q is among the solutions (mod 2π, 1e-6).
+whose generating q is among the solutions (mod 2π, 1e-6). With --cxx BIN (the bench_general_6r
+executable) the same arms and poses are also timed from C++ alone: this writes them to a file,
+BIN --arms FILE --json OUT times General6R(chain).solve on them, and its medians fill the column
+"C++ µs per pose (General6R::solve)".
 
-  python bench/bench_special_6r.py [--rounds N] [--poses N] [--markdown]
+  python bench/bench_special_6r.py [--rounds N] [--poses N] [--markdown] [--cxx BIN]
 """
 
 import argparse
+import json
 import os
+import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -61,19 +67,41 @@ def accuracy(chain, Q, T, S, idx):
     return len(S) / len(Q), found / len(Q), worst
 
 
+def cxx_times(binary, cases, Qs, rounds):
+    """{arm name: C++ median µs per pose} from bench_general_6r --arms (the same arms and poses)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        arms, out = os.path.join(tmp, "arms.txt"), os.path.join(tmp, "times.json")
+        with open(arms, "w") as f:
+            for (name, chain), Q in zip(cases, Qs):
+                f.write(f"arm {name.replace(' ', '')}\n")
+                f.write(" ".join(repr(float(x)) for x in np.ravel(chain.screws_home)) + "\n")
+                f.write(" ".join(repr(float(x)) for x in np.ravel(chain.fk(np.zeros(6)))) + "\n")
+                f.write(f"poses {len(Q)}\n" + "\n".join(" ".join(repr(float(x)) for x in q) for q in Q) + "\n")
+        # a batch covers every pose (~60 µs each at most): per-pose costs differ 4-fold between poses
+        # the determinant resolves and those it redoes, so shorter batches' medians depend on the mix
+        batch_us = 60.0 * max(len(Q) for Q in Qs)
+        subprocess.run([binary, "--arms", arms, "--json", out, "--rounds", str(rounds), "--batch-us", str(batch_us)],
+                       check=True, stdout=subprocess.DEVNULL)
+        with open(out) as f:
+            times = json.load(f)
+    return {name: times[name.replace(" ", "")] for name, _ in cases}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--rounds", type=int, default=15)
     ap.add_argument("--poses", type=int, default=1000)
     ap.add_argument("--batch-ms", type=float, default=20.0)
     ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--cxx", help="the bench_general_6r executable: also time the arms from C++ alone")
     args = ap.parse_args()
     cases = [(name, arm(name)) for name in ARMS]
     cases += [(f"{n} + {s:.0e}", calibrated(n, s, 9000 + k)) for k, (n, s) in
               enumerate((n, s) for n in CALIBRATED for s in SIZES)]
-    ops, rows = [], []
+    ops, rows, Qs = [], [], []
     for r, (name, chain) in enumerate(cases):
         Q, T = poses(chain, args.poses, 700 + r)
+        Qs.append(Q)
         t0 = time.perf_counter()
         solver = ik.Solver(chain)
         build_ms = (time.perf_counter() - t0) * 1e3
@@ -84,13 +112,17 @@ def main():
         ops.append(Op(name, "single", lambda f=solver.solve, n=cycler(list(T)): f(n(), None, False)))
     run_interleaved(ops, args.rounds, args.batch_ms)
     times = {(op.row, op.lib): op.results for op in ops}
+    cxx = cxx_times(args.cxx, cases, Qs, args.rounds) if args.cxx else {}
     print(f"- {args.rounds} interleaved rounds, ~{args.batch_ms:g} ms batches; {args.poses} poses per arm, "
           "limits off\n")
-    print("| arm | eliminated joint | solver built (ms) | C++ µs per pose (1-thread batch) | Python µs per call | "
-          "solutions per pose | generating q found | max error |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    print("| arm | eliminated joint | solver built (ms) | C++ µs per pose (General6R::solve) | "
+          "C++ µs per pose (1-thread batch) | Python µs per call | solutions per pose | generating q found | "
+          "max error |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for name, elim, build_ms, (per_pose, found, worst) in rows:
-        print(f"| {name} | {elim if elim is not None else '(closed form)'} | {build_ms:.2f} | "
+        c = cxx.get(name)
+        direct = f"{c['median_us']:.1f} [{c['p25_us']:.1f}–{c['p75_us']:.1f}] ({c['method']})" if c else "—"
+        print(f"| {name} | {elim if elim is not None else '(closed form)'} | {build_ms:.2f} | {direct} | "
               f"{fmt_stat(times[(name, 'batch')])} | {fmt_stat(times[(name, 'single')])} | {per_pose:.2f} | "
               f"{found:.4f} | {worst:.1e} |")
 

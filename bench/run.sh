@@ -123,7 +123,8 @@ CXX_ID="$("$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$BUILD_DIR/CMakeCache.tx
     echo
     echo "## General 6R IK — special-geometry (commercial) and calibrated arms (\`bench_special_6r.py\`)"
     echo
-    (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_special_6r.py" --markdown) || echo "- **bench_special_6r.py exited with status $?**"
+    (cd /tmp && "${PIN[@]}" "$PYTHON" "$HERE/bench_special_6r.py" --cxx "$B/bench_general_6r" --markdown) \
+      || echo "- **bench_special_6r.py exited with status $?**"
     echo
   fi
   if has motion; then
