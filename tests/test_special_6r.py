@@ -324,9 +324,9 @@ def _check_free_intervals(chain, T, S, flags, why, reach):
     """Each wrist-singular row's reported theta4 interval holds the row, and the row moved to
     either end along its self-motion (theta4 + delta, theta6 -/+ delta) still reproduces T with
     every joint inside the limits (found in review: the interval was computed modulo 2 pi)."""
-    j = why.free_joint
+    j = 3 if 3 in why.free_intervals else 2
     k = 5 if j == 3 else 0  # the joint that moves with it (the reversed-chain family: joints 2, 0)
-    for s, f, (lo, hi) in zip(S, flags, why.free_intervals):
+    for s, f, (lo, hi) in zip(S, flags, why.free_intervals[j]):
         if not f & 1:
             assert np.isnan(lo) and np.isnan(hi)
             continue
@@ -411,6 +411,32 @@ def _centre_on_axis1(chain, q, rng):
     return out
 
 
+def _check_q1_intervals(chain, T, S, flags, why):
+    """Each position-singular row's q1 interval (the wrist centre on axis 1) holds its q1, lies in
+    joint 1's limits, and is right: asked for q1 just inside an end (q_ref), the solver keeps it; just
+    outside an end that is not joint 1's limit, the row's branch (theta2, theta3 and the sign of
+    theta5 stay along the self-motion) has no row with that q1."""
+    for s, f, (lo, hi) in zip(S, flags, why.free_intervals[0]):
+        if not f & 2:
+            assert np.isnan(lo) and np.isnan(hi)
+            continue
+        assert chain.lower[0] - 1e-12 <= lo <= s[0] + 1e-9 and s[0] - 1e-9 <= hi <= chain.upper[0] + 1e-12, (s, lo, hi)
+        for end, inward in ((lo, 1.0), (hi, -1.0)):
+            for step, kept in ((1e-4 * inward, True), (-2e-3 * inward, False)):
+                q1 = end + step
+                if not kept and not chain.lower[0] + 1e-3 < q1 < chain.upper[0] - 1e-3:
+                    continue
+                ref = s.copy()
+                ref[0] = q1
+                R, fl = ik.solve(chain, T, q_ref=ref, return_flags=True)
+                same = (np.abs(R[:, 0] - q1) <= 1e-7) & (fl & 2 > 0)
+                if kept:
+                    assert same.any(), (s, lo, hi, end)
+                elif not f & 1:
+                    branch = same & np.all(np.abs(R[:, 1:3] - s[1:3]) <= 1e-6, axis=1) & (np.sign(R[:, 4]) == np.sign(s[4]))
+                    assert not branch.any(), (s, lo, hi, end)
+
+
 @pytest.mark.parametrize("name", POSITION_SINGULAR_ARMS)
 def test_wrist_centre_on_axis_1_under_limits(name):
     """The wrist centre on axis 1 (q1 free), also together with theta5 at its singular value: a
@@ -429,11 +455,15 @@ def test_wrist_centre_on_axis_1_under_limits(name):
             continue
         T = chain.fk(q)
         for q_ref in (None, rng.uniform(chain.lower, chain.upper)):
-            S, flags = ik.solve(chain, T, q_ref=q_ref, return_flags=True)
+            S, flags, why = ik.solve(chain, T, q_ref=q_ref, return_flags=True, explain=True)
             assert len(S), (name, q.tolist(), q_ref)
             assert _inside(chain, S) and np.any(flags & 2)
             for s in S:
                 assert _pose_error(chain, s, T, reach) <= 2e-10
+            if done < 10:
+                _check_q1_intervals(chain, T, S, flags, why)
+        S, flags, why = ik.solve(chain, T, limits=False, return_flags=True, explain=True)
+        assert np.all(np.isinf(why.free_intervals[0][flags & 2 > 0]))
         done += 1
     assert done >= 30
 

@@ -57,7 +57,8 @@ py::tuple solve_one(const ClosedFormIK& s, py::handle T, py::object q_ref, bool 
     ref = as_vector(q_ref, "q_ref", 6);
     opt.q_ref = ref.data();
   }
-  double few[6 * kFewRows], few_free[2 * kFewRows];
+  constexpr int F = ClosedFormIK::kFreePerRow;
+  double few[6 * kFewRows], few_free[F * kFewRows];
   std::uint8_t few_flags[kFewRows];
   std::vector<double> many, many_free;
   std::vector<std::uint8_t> many_flags;
@@ -66,7 +67,7 @@ py::tuple solve_one(const ClosedFormIK& s, py::handle T, py::object q_ref, bool 
   int k = s.solve(Tm, buf, kFewRows, opt, flags, fr);
   if (k > kFewRows) {  // many joint-limit copies: solve again into a buffer of the right size
     many.resize(6 * static_cast<size_t>(k));
-    many_flags.resize(k), many_free.resize(2 * static_cast<size_t>(k));
+    many_flags.resize(k), many_free.resize(F * static_cast<size_t>(k));
     buf = many.data(), flags = many_flags.data(), fr = many_free.data();
     k = s.solve(Tm, buf, k, opt, flags, fr);
   }
@@ -75,8 +76,8 @@ py::tuple solve_one(const ClosedFormIK& s, py::handle T, py::object q_ref, bool 
   py::array_t<std::uint8_t> fl = new_array<std::uint8_t>({k});
   std::copy(flags, flags + k, fl.mutable_data());
   if (!free_intervals) return py::make_tuple(out, fl);
-  py::array_t<double> fi = new_array<double>({k, 2});
-  std::copy(fr, fr + 2 * k, fi.mutable_data());
+  py::array_t<double> fi = new_array<double>({k, F});
+  std::copy(fr, fr + F * k, fi.mutable_data());
   return py::make_tuple(out, fl, fi);
 }
 
@@ -203,7 +204,8 @@ pose_index (K,)) computed in C++ threads with the GIL released.)doc")
            "Upper bound of the number of solutions of one pose.")
       .def("solve", &solve_one, arg("T"), arg("q_ref") = py::none(), arg("limits") = true, arg("all_copies") = false,
            arg("max_solutions") = 0, arg("free_intervals") = false,
-           "(solutions (k, 6), flags (k,)[, free intervals (k, 2) of θ4 for wrist-singular rows, NaN else])")
+           "(solutions (k, 6), flags (k,)[, free intervals (k, 4): θ4's range for wrist-singular rows, then q1's for "
+           "position-singular rows, NaN else])")
       .def("solve_batch", &solve_many, arg("Ts"), arg("num_threads") = 0, arg("limits") = true,
            arg("all_copies") = false, arg("max_solutions") = 0);
 }

@@ -71,16 +71,19 @@ class Diagnosis:
     ``'outside_limits'`` (solutions exist, none with every joint inside its limits);
     ``message``: the same in words; ``blocking``: for ``'outside_limits'``, how many of the
     unlimited solutions have joint j (0-based) outside its limits, {j: count};
-    ``free_joint`` and ``free_intervals``: for the returned rows flagged wrist-singular, the joint
-    (0-based) that is free there and its interval (k, 2) over which the row, moved along its
-    self-motion (θ4 + δ, θ6 ∓ δ), keeps joints 4 and 6 inside their limits (±inf without limits,
-    a point when the wrist is only nearly singular; NaN for the other rows)."""
+    ``free_intervals``: {joint (0-based): (k, 2) intervals} for the two joints a singular pose frees,
+    row by row (NaN for rows where that joint is not free). The wrist's (θ4, joint 3; joint 2 for a
+    family of the reversed chain), for rows flagged wrist-singular: the range over which the row,
+    moved along its self-motion (θ4 + δ, θ6 ∓ δ), keeps joints 4 and 6 inside their limits (±inf
+    without limits, a point when the wrist is only nearly singular). Joint 1's (q1, joint 0; joint 5
+    reversed), for rows flagged position-singular (the wrist centre on axis 1): the range of q1
+    over which the branch re-solved at that q1 keeps every joint inside the limits (a 5° grid, the
+    ends bisected to ~1e-5 rad; ±inf without limits, within joint 1's limits)."""
 
     status: str
     message: str
     blocking: Dict[int, int] = field(default_factory=dict)
-    free_joint: Optional[int] = None
-    free_intervals: Optional[np.ndarray] = None
+    free_intervals: Dict[int, np.ndarray] = field(default_factory=dict)
 
 
 def _inside(chain: Chain, q: np.ndarray, j: int) -> bool:
@@ -93,13 +96,13 @@ def _inside(chain: Chain, q: np.ndarray, j: int) -> bool:
 
 def _diagnose(chain: Chain, solver: Solver, T, sols, free, limits: bool) -> Diagnosis:
     reversed_family = solver.classification.reversed
-    free_joint = 2 if reversed_family else 3
+    free = {2 if reversed_family else 3: free[:, :2], 5 if reversed_family else 0: free[:, 2:]}
     if len(sols):
-        return Diagnosis("solved", f"{len(sols)} solution(s)", {}, free_joint, free)
+        return Diagnosis("solved", f"{len(sols)} solution(s)", {}, free)
     unlimited = solver.solve(T, None, False)[0] if limits else sols
     if len(unlimited) == 0:
         return Diagnosis("unreachable", "the pose is unreachable: no solution even without joint limits",
-                         {}, free_joint, free)
+                         {}, free)
     blocking: Dict[int, int] = {}
     for q in unlimited:
         for j in range(chain.dof):
@@ -108,7 +111,7 @@ def _diagnose(chain: Chain, solver: Solver, T, sols, free, limits: bool) -> Diag
     joints = ", ".join(f"joint {j} ({c} of {len(unlimited)})" for j, c in sorted(blocking.items()))
     return Diagnosis("outside_limits", f"{len(unlimited)} solution(s) without joint limits, none inside them: "
                      f"{joints or 'at a singular wrist, no representative inside the limits'}",
-                     blocking, free_joint, free)
+                     blocking, free)
 
 
 def solve(chain: Chain, T, q_ref=None, limits: bool = True, return_flags: bool = False, all_copies: bool = False,

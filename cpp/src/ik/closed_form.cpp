@@ -1076,7 +1076,7 @@ namespace {
 /// Sorts rows (6 each, with their flags and free intervals when given) by distance to q_ref, ties in order:
 /// O(k log k), the permutation in a stack buffer for up to 256 rows (the heap beyond).
 void sort_rows(double* out, std::uint8_t* flags, double* free_interval, int k, const double* q_ref) {
-  constexpr int kStack = 256;
+  constexpr int kStack = 256, F = ClosedFormIK::kFreePerRow;
   std::pair<double, int> few[kStack];
   std::vector<std::pair<double, int>> many;
   std::pair<double, int>* key = few;
@@ -1088,12 +1088,17 @@ void sort_rows(double* out, std::uint8_t* flags, double* free_interval, int k, c
   }
   std::sort(key, key + k);  // ties by row index: the order found (std::stable_sort would allocate)
   // apply the permutation in place, cycle by cycle (row r receives row key[r].second)
+  auto move = [&](int to, int from) {
+    std::copy(out + 6 * from, out + 6 * from + 6, out + 6 * to);
+    if (flags) flags[to] = flags[from];
+    if (free_interval) std::copy(free_interval + F * from, free_interval + F * from + F, free_interval + F * to);
+  };
   for (int start = 0; start < k; ++start) {
     if (key[start].second < 0) continue;
-    double row[6], fi[2];
-    std::uint8_t fl = flags ? flags[start] : 0;
+    double row[6], fi[F] = {};
+    const std::uint8_t fl = flags ? flags[start] : 0;
     std::copy(out + 6 * start, out + 6 * start + 6, row);
-    if (free_interval) fi[0] = free_interval[2 * start], fi[1] = free_interval[2 * start + 1];
+    if (free_interval) std::copy(free_interval + F * start, free_interval + F * start + F, fi);
     int r = start;
     while (true) {
       const int from = key[r].second;
@@ -1101,12 +1106,10 @@ void sort_rows(double* out, std::uint8_t* flags, double* free_interval, int k, c
       if (from == start) {
         std::copy(row, row + 6, out + 6 * r);
         if (flags) flags[r] = fl;
-        if (free_interval) free_interval[2 * r] = fi[0], free_interval[2 * r + 1] = fi[1];
+        if (free_interval) std::copy(fi, fi + F, free_interval + F * r);
         break;
       }
-      std::copy(out + 6 * from, out + 6 * from + 6, out + 6 * r);
-      if (flags) flags[r] = flags[from];
-      if (free_interval) free_interval[2 * r] = free_interval[2 * from], free_interval[2 * r + 1] = free_interval[2 * from + 1];
+      move(r, from);
       r = from;
     }
   }
@@ -1205,9 +1208,10 @@ bool ClosedFormIK::inside_limits(const double* q, std::uint8_t flags) const {
 
 void ClosedFormIK::position_within_limits(const Mat4& T, int i, int nraw, const double* q_free, Raw* raw) const {
   // The wrist centre on joint 1's axis: q1 is free (the other joints follow it), and the solver
-  // took q_ref's (else 0). Where that row has a joint outside the limits, q1 is moved: the branch
-  // is re-solved on a 5° grid of q1, the feasible arcs' ends bisected, and q1 taken nearest
-  // q_ref's, else in the middle of the widest arc.
+  // took q_ref's (else 0). The branch is re-solved on a 5° grid of q1 and the feasible arcs' ends
+  // bisected; where the row has a joint outside the limits (or, without q_ref, joint 1 is limited)
+  // q1 is moved: nearest q_ref's, else to the middle of the widest arc. free1 gets the arc of the
+  // row's q1, as offsets from it.
   if (ax_[0].type != JointType::Revolute) return;
   double ref[6] = {0, 0, 0, 0, 0, 0};
   if (q_free) std::copy(q_free, q_free + 6, ref);
@@ -1220,18 +1224,22 @@ void ClosedFormIK::position_within_limits(const Mat4& T, int i, int nraw, const 
     return inside_limits(r->q, r->flags);
   };
   Raw r;
-  if (inside_limits(raw[i].q, raw[i].flags) && (q_free || !std::isfinite(chain_.upper()[0] - chain_.lower()[0]) ||
-                                                chain_.upper()[0] - chain_.lower()[0] >= kTwoPi))
-    return;  // q_ref's q1 (or 0 with joint 1 unlimited) keeps every joint inside
   constexpr int N = 72;
   auto at = [&](int k) { return -M_PI + kTwoPi * k / N; };
   bool ok[N];
-  int first_bad = -1;
+  int first_bad = -1, feasible = 0;
   for (int k = 0; k < N; ++k) {
     ok[k] = row_at(at(k), &r);
+    feasible += ok[k];
     if (!ok[k] && first_bad < 0) first_bad = k;
   }
-  if (first_bad < 0) return;  // feasible all round: q1 as chosen
+  const double range1 = chain_.upper()[0] - chain_.lower()[0];
+  const bool keep = inside_limits(raw[i].q, raw[i].flags) && (q_free || !std::isfinite(range1) || range1 >= kTwoPi);
+  if (first_bad < 0) {  // feasible all round: q1 as chosen
+    raw[i].free1[0] = -HUGE_VAL, raw[i].free1[1] = HUGE_VAL;
+    return;
+  }
+  if (feasible == 0) return;  // no q1 puts every joint inside: the row is dropped by the copies
   auto edge = [&](double good, double bad) {  // bisection on feasibility
     for (int it = 0; it < 14; ++it) {
       const double mid = 0.5 * (good + bad);
@@ -1239,8 +1247,8 @@ void ClosedFormIK::position_within_limits(const Mat4& T, int i, int nraw, const 
     }
     return good;
   };
-  const double target = q_free ? q_free[0] : 0.0;
-  double best_q1 = 0.0, best_cost = HUGE_VAL;
+  const double target = q_free ? q_free[0] : 0.0, q1 = raw[i].q[0];
+  double best_q1 = 0.0, best_cost = HUGE_VAL, best_lo = NAN, best_hi = NAN;
   bool found = false;
   for (int k = first_bad + 1; k <= first_bad + N; ++k) {  // the runs of feasible grid points, round the circle
     if (!ok[k % N] || ok[(k - 1) % N]) continue;
@@ -1248,16 +1256,28 @@ void ClosedFormIK::position_within_limits(const Mat4& T, int i, int nraw, const 
     while (ok[(e + 1) % N] && e + 1 < k + N) ++e;
     const double lo = edge(at(k % N) + kTwoPi * (k / N), at(k % N) + kTwoPi * (k / N) - kTwoPi / N);
     const double hi = edge(at(e % N) + kTwoPi * (e / N), at(e % N) + kTwoPi * (e / N) + kTwoPi / N);
-    double q1, cost;
+    if (keep) {  // the arc that holds the row's q1 (in some turn)
+      const double t = q1 + kTwoPi * std::round((0.5 * (lo + hi) - q1) / kTwoPi);
+      if (t >= lo - 1e-9 && t <= hi + 1e-9) raw[i].free1[0] = lo - t, raw[i].free1[1] = hi - t;
+      continue;
+    }
+    double q, cost;
     if (q_free) {
       const double t = target + kTwoPi * std::round((0.5 * (lo + hi) - target) / kTwoPi);
-      q1 = std::clamp(t, lo, hi), cost = std::abs(q1 - t);
+      q = std::clamp(t, lo, hi), cost = std::abs(q - t);
     } else {
-      q1 = 0.5 * (lo + hi), cost = -(hi - lo);
+      q = 0.5 * (lo + hi), cost = -(hi - lo);
     }
-    if (cost < best_cost && row_at(q1, &r)) best_cost = cost, best_q1 = q1, found = true;
+    if (cost < best_cost && row_at(q, &r)) best_cost = cost, best_q1 = q, best_lo = lo, best_hi = hi, found = true;
   }
-  if (found && row_at(best_q1, &r)) raw[i] = r;
+  if (keep) {
+    if (std::isnan(raw[i].free1[0])) raw[i].free1[0] = raw[i].free1[1] = 0.0;  // q1 in a pocket between grid points
+    return;
+  }
+  if (found && row_at(best_q1, &r)) {
+    raw[i] = r;
+    raw[i].free1[0] = best_lo - r.q[0], raw[i].free1[1] = best_hi - r.q[0];
+  }
 }
 
 int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOptions& opt, std::uint8_t* flags,
@@ -1355,8 +1375,17 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       continue;  // no representative of the branch has every joint inside its limits
     // θ4's range along the self-motion (θ4 + δ, θ6 − σδ) of the row as written: inside joint 4's
     // limits with θ6 inside joint 6's (the whole line without limits)
-    auto put_free = [&](int row, double q4, double q6) {
+    auto put_free = [&](int row, double q1, double q4, double q6) {
       if (!free_interval) return;
+      double* f = free_interval + kFreePerRow * row;
+      f[2] = f[3] = NAN;  // q1's range: offsets from the row's q1 (moved with the copy), inside joint 1's limits
+      if (raw[i].flags & kPositionSingular) {
+        if (!opt.limits) {
+          f[2] = -HUGE_VAL, f[3] = HUGE_VAL;
+        } else if (!std::isnan(raw[i].free1[0])) {
+          f[2] = std::max(q1 + raw[i].free1[0], chain_.lower()[0]), f[3] = std::min(q1 + raw[i].free1[1], chain_.upper()[0]);
+        }
+      }
       double lo = NAN, hi = NAN;
       if (raw[i].flags & kWristSingular) {
         lo = hi = q4;
@@ -1368,13 +1397,13 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
           hi = std::min(h4, sigma > 0.0 ? q4 + q6 - l6 : q4 + h6 - q6);
         }
       }
-      free_interval[2 * row] = lo, free_interval[2 * row + 1] = hi;
+      f[0] = lo, f[1] = hi;
     };
     if (!opt.limits) {
       if (count < capacity) {
         std::copy(q, q + n, out + count * n);
         if (flags) flags[count] = raw[i].flags;
-        put_free(count, q[3], q[5]);
+        put_free(count, q[0], q[3], q[5]);
       }
       ++count;
       continue;
@@ -1418,7 +1447,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       if (count < capacity) {
         for (int j = 0; j < n; ++j) out[count * n + j] = cand[j][idx[j]];
         if (flags) flags[count] = raw[i].flags;
-        put_free(count, cand[3][idx[3]], cand[5][idx[5]]);
+        put_free(count, cand[0][idx[0]], cand[3][idx[3]], cand[5][idx[5]]);
       }
       ++count;
       int j = n - 1;

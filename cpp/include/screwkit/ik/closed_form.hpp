@@ -7,6 +7,7 @@
 //  * three parallel axes (2, 3, 4) with axes 5 and 6 intersecting (UR-type arms), by subproblems.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -85,14 +86,19 @@ class ClosedFormIK {
   /// arm's reach, rotation in rad). With q_ref, the rows written are sorted by distance to it (when
   /// the count exceeds `capacity`, the first `capacity` found are the ones written and sorted). Writes at most `capacity` rows to
   /// `out` (and flags, if given) and returns the total number found (0: unreachable).
-  /// `free_interval` (2 per row, if given): for a wrist-singular row the range of θ4 (the free
-  /// angle) over which the row as written, moved along its self-motion (θ4 + δ, θ6 ∓ δ), keeps
-  /// joints 4 and 6 inside their limits (±∞ without limits; [θ4, θ4] when the wrist is only
-  /// nearly singular); NaN for other rows. At a singular wrist with limits, the row is
-  /// the representative inside the limits nearest q_ref's θ4, else the middle of that range, and a
-  /// branch with none inside them is dropped. A non-finite T gives 0 rows.
+  /// `free_interval` (kFreePerRow = 4 per row, if given): first, for a wrist-singular row, the range
+  /// of θ4 (the free angle) over which the row as written, moved along its self-motion (θ4 + δ,
+  /// θ6 ∓ δ), keeps joints 4 and 6 inside their limits (±∞ without limits; [θ4, θ4] when the wrist
+  /// is only nearly singular); then, for a position-singular row (the wrist centre on axis 1), the
+  /// range of q1 (the free angle) over which the branch re-solved at that q1 keeps every joint
+  /// inside the limits (found on a 5° grid, its ends bisected to ~1e-5 rad; ±∞ without limits and
+  /// where every q1 is feasible, within joint 1's limits); NaN where a row is not so singular. At a
+  /// singular wrist with limits, the row is the representative inside the limits nearest q_ref's
+  /// θ4, else the middle of that range, and a branch with none inside them is dropped. A
+  /// non-finite T gives 0 rows.
   int solve(const Mat4& T, double* out, int capacity, const SolveOptions& options = {},
             std::uint8_t* flags = nullptr, double* free_interval = nullptr) const;
+  static constexpr int kFreePerRow = 4;  ///< free_interval's entries per row: θ4's range, then q1's
 
   /// Upper bound of solve()'s count for any pose (limits and all_copies: joint-limit copies included).
   int max_solutions(bool limits = true, bool all_copies = true) const noexcept;
@@ -110,6 +116,7 @@ class ClosedFormIK {
     double q[6];
     std::uint8_t flags;
     double residual;  // largest residual of the equations the branch solved (normalized units)
+    double free1[2] = {NAN, NAN};  // position-singular with limits: the feasible range of q1 around q[0]
   };
   int solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) const;
   int solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) const;
@@ -124,7 +131,8 @@ class ClosedFormIK {
   bool wrist_within_limits(const Mat4& T, double* q, bool keep, double* sigma_out) const;
   // some 2π copy of every joint inside the limits (θ4, θ6 of a singular wrist: along their self-motion)
   bool inside_limits(const double* q, std::uint8_t flags) const;
-  // a position-singular raw row i (q1 free) re-solved with q1 moved to put every joint inside the limits
+  // a position-singular raw row i (q1 free) re-solved with q1 moved to put every joint inside the
+  // limits (nearest q_ref's, else the middle of the widest feasible arc); its arc in free1
   void position_within_limits(const Mat4& T, int i, int nraw, const double* q_free, Raw* raw) const;
 
   Chain chain_;
