@@ -19,6 +19,12 @@ def rz(t):
     return R
 
 
+def tz(d):
+    T = np.eye(4)
+    T[2, 3] = d
+    return T
+
+
 def inv(M):
     out = np.eye(4)
     out[:3, :3] = M[:3, :3].T
@@ -35,19 +41,22 @@ def _prod(ca, sa, cb, sb):
     return np.array([sa * sb, sa * cb, ca * sb, ca * cb, sa, ca, sb, cb, 1.0])
 
 
-def reduced_left(P, rng, phi=0.0):
+def reduced_left(P, rng, phi=0.0, slide=False):
     """The left side Rz(t3) P0 Rz(t4) P1 Rz(t5) P2 in (1, c3, s3) x X45 of t_i - phi (i = 3, 4, 5),
-    fitted from random samples (least squares)."""
+    fitted from random samples (least squares); `slide`: t3 a displacement, Tz(t3) P0 ... in
+    (1, t3, t3^2) x X45."""
     S = rng.uniform(-np.pi, np.pi, (80, 3))
-    BL = np.array([np.concatenate([_prod(np.cos(t4), np.sin(t4), np.cos(t5), np.sin(t5)) * f
-                                   for f in (1, np.cos(t3), np.sin(t3))]) for t3, t4, t5 in S])
-    YL = np.array([_quantities(rz(t3 + phi) @ P[0] @ rz(t4 + phi) @ P[1] @ rz(t5 + phi) @ P[2]) for t3, t4, t5 in S])
+    first = (lambda t: (1, t, t * t)) if slide else (lambda t: (1, np.cos(t), np.sin(t)))  # noqa: E731
+    BL = np.array([np.concatenate([_prod(np.cos(t4), np.sin(t4), np.cos(t5), np.sin(t5)) * f for f in first(t3)])
+                   for t3, t4, t5 in S])
+    YL = np.array([_quantities((tz(t3) if slide else rz(t3 + phi)) @ P[0] @ rz(t4 + phi) @ P[1] @ rz(t5 + phi) @ P[2])
+                   for t3, t4, t5 in S])
     return np.linalg.lstsq(BL, YL, rcond=None)[0].T
 
 
-def reduced_system(A, B, C, rng, L):
-    """Sigma(t3) X45 = 0 (6 equations) in half-angle tangents x3, x4, x5 as polynomials: the right
-    side A Rz(-t2) B Rz(-t1) C fitted from random samples like the left side L."""
+def reduced_system(A, B, C, rng, L, slide=False):
+    """Sigma(t3) X45 = 0 (6 equations) in half-angle tangents x3, x4, x5 as polynomials (`slide`: in
+    t3 itself): the right side A Rz(-t2) B Rz(-t1) C fitted from random samples like the left side L."""
     S2 = rng.uniform(-np.pi, np.pi, (40, 2))
     BR = np.array([_prod(np.cos(t1), np.sin(t1), np.cos(t2), np.sin(t2)) for t1, t2 in S2])
     YR = np.array([_quantities(A @ rz(-t2) @ B @ rz(-t1) @ C) for t1, t2 in S2])
@@ -59,11 +68,12 @@ def reduced_system(A, B, C, rng, L):
     # (1 + x3^2)(1 + x4^2)(1 + x5^2) Sigma X45: c = (1 - x^2), s = 2x, 1 = (1 + x^2) per factor
     s_, c_, o_ = [0, 2, 0], [1, 0, -1], [1, 0, 1]
     pairs = [(s_, s_), (s_, c_), (c_, s_), (c_, c_), (s_, o_), (c_, o_), (o_, s_), (o_, c_), (o_, o_)]
+    third = ((([1, 0, 0], S0), ([0, 1, 0], S1), ([0, 0, 1], S2m)) if slide else ((o_, S0), (c_, S1), (s_, S2m)))
     eqs = []
     for r in range(6):
         terms = {}
         for col, (u, v) in enumerate(pairs):
-            for f3, Sk in ((o_, S0), (c_, S1), (s_, S2m)):
+            for f3, Sk in third:
                 coef = Sk[r, col]
                 for i3, w3 in enumerate(f3):
                     for i4, w4 in enumerate(u):
@@ -82,7 +92,7 @@ def _eval(terms, x):
     return sum(c * np.prod(np.power(x, e)) for e, c in terms.items())
 
 
-def homotopy_real(eqs, rng, phi=0.0):
+def homotopy_real(eqs, rng, phi=0.0, slide=False):
     """Real (t3, t4, t5) of the 6 equations (in the half-angle tangents of t - phi): three random
     combinations (degree 2 in each of x3, x4, x5: 48 paths from the product start system), the
     real endpoints kept when all 6 equations hold; and whether the chart was conclusive (no path at
@@ -104,7 +114,10 @@ def homotopy_real(eqs, rng, phi=0.0):
         xr = x.real
         scale = size * np.prod(1 + xr ** 2)
         if max(abs(_eval(e, xr)) for e in eqs) <= 1e-7 * scale:
-            real.append(2 * np.arctan(xr) + phi)
+            t = 2 * np.arctan(xr) + phi
+            if slide:
+                t[0] = xr[0]
+            real.append(t)
     conclusive = np.all(h.ends == 0) and np.all(np.abs(h.solutions) <= 100)
     return real, conclusive
 
@@ -113,14 +126,16 @@ def angles(rows):
     return {tuple(np.round(np.angle(np.exp(1j * np.array(r))), 6)) for r in rows}
 
 
-def count_real(left, right, rng):
+def count_real(left, right, rng, slide=False):
     """The number of distinct real (t3, t4, t5) of the grouping with left-side links `left` (P0, P1,
     P2) and right-side links `right` (A, B, C): the half-angle chart, and where it is inconclusive
     the chart turned by pi/2 as well, their solutions merged."""
-    real, conclusive = homotopy_real(reduced_system(*right, rng, reduced_left(left, rng)), rng)
+    real, conclusive = homotopy_real(reduced_system(*right, rng, reduced_left(left, rng, 0.0, slide), slide), rng,
+                                     0.0, slide)
     got = angles(real)
     if not conclusive:
-        real90, _ = homotopy_real(reduced_system(*right, rng, reduced_left(left, rng, np.pi / 2)), rng, np.pi / 2)
+        real90, _ = homotopy_real(reduced_system(*right, rng, reduced_left(left, rng, np.pi / 2, slide), slide), rng,
+                                  np.pi / 2, slide)
         for r in angles(real90):
             if not any(np.abs(np.angle(np.exp(1j * (np.array(r) - np.array(g))))).max() <= 1e-5 for g in got):
                 got.add(r)
@@ -136,6 +151,8 @@ def loop_links(chain, T, reversed_loop):
     S = chain.screws_home
     F = []
     for w, v in zip(S[:, :3], S[:, 3:]):
+        if np.linalg.norm(w) < 0.5:  # a prismatic joint: z along its direction, through the origin
+            w, v = v, np.zeros(3)
         x = np.cross(w, [1.0, 0, 0] if abs(w[0]) < 0.9 else [0, 1.0, 0])
         x /= np.linalg.norm(x)
         G = np.eye(4)
@@ -159,4 +176,4 @@ def count_for_grouping(chain, T, roles, rng):
     first = (5 - roles[0]) if reversed_loop else roles[0]
     L = loop_links(chain, T, reversed_loop)
     k = lambda j: L[(first + j) % 6]  # noqa: E731
-    return count_real([k(2), k(3), k(4)], [inv(k(1)), inv(k(0)), inv(k(5))], rng)
+    return count_real([k(2), k(3), k(4)], [inv(k(1)), inv(k(0)), inv(k(5))], rng, chain.joint_types[roles[2]] == "P")

@@ -1170,7 +1170,8 @@ def test_bad_input():
 def test_general_6r_has_no_closed_form_and_goes_to_the_elimination():
     """No closed-form family: ik.solve / solve_batch / Solver use the general 6R elimination (the
     same solutions as ik.general_6r, with joint limits applied); a chain with neither is refused
-    with a message saying why: a prismatic joint and no closed-form family."""
+    with a message saying why: two prismatic joints and no closed-form family (one prismatic joint
+    is the elimination's root: test_special_6r.test_prismatic_root_arms)."""
     chain = robots.get("general_6r")
     assert ik.classify(chain).family == "none"
     rng = np.random.default_rng(31)
@@ -1185,12 +1186,12 @@ def test_general_6r_has_no_closed_form_and_goes_to_the_elimination():
         sols = ik.solve(chain, T[i])  # limits on
         assert np.all(sols >= chain.lower - 1e-12) and np.all(sols <= chain.upper + 1e-12)
     bad = Chain.from_dh([0.3, 0.2, 0.1, 0.1, 0.2, 0.1], [0.4, 0.9, 1.3, 0.7, 1.1, 0.5], [0.1, 0.2, 0.3, 0.1, 0.2, 0.3],
-                        [0.0] * 6, "RRPRRR")
+                        [0.0] * 6, "RPPRRR")
     assert ik.classify(bad).family == "none"
     with pytest.raises(ValueError) as info:
         ik.Solver(bad)
     msg = str(info.value).lower()
-    assert "no closed-form family" in msg and "prismatic" in msg and "revolute" in msg and "general" in msg, msg
+    assert "no closed-form family" in msg and "more than one prismatic" in msg and "general" in msg, msg
 
 
 # ---------------------------------------------------------------------------------------------

@@ -207,6 +207,70 @@ def test_calibrated_arms_complete(name):
                 assert _pose_error(chain, s, T, reach) <= 2e-10
 
 
+def _prismatic_arm(rng):
+    """A random standard-DH RRPRRR arm (joint 3 prismatic, as the Stanford arm)."""
+    a, alpha, d = rng.uniform(-0.5, 0.5, 6), rng.uniform(-np.pi, np.pi, 6), rng.uniform(-0.5, 0.5, 6)
+    return sk.Chain.from_dh(a, alpha, d, rng.uniform(-np.pi, np.pi, 6), "RRPRRR")
+
+
+def test_prismatic_root_arms():
+    """RRPRRR arms with random DH: the general elimination with joint 3's displacement d3 as its root
+    (M(d3) = M0 + d3 M1 + d3^2 M2, eigenvalues of d3 = sigma + 1/y): every generating q found, every
+    row verified, and on two poses per arm the count equals the homotopy oracle's (the reduced
+    equations in d3, built in homotopy_oracle.py)."""
+    import homotopy_oracle as oracle
+
+    rng = np.random.default_rng(3030)
+    counts = []
+    for _ in range(30):
+        chain = _prismatic_arm(rng)
+        g = ik.General6R(chain)
+        assert g.roles[2] == 2 and g.method == "eigenvalues"
+        reach = _reach(chain)
+        Q = rng.uniform(-np.pi, np.pi, (40, 6))
+        Q[:, 2] = rng.uniform(-0.5, 0.5, 40)
+        for i, q in enumerate(Q):
+            S = ik.solve(chain, chain.fk(q), limits=False)
+            _check_pose(chain, q, S, reach)
+            if i < 2:
+                r = g.roles
+                n = oracle.count_for_grouping(chain, chain.fk(q), r, np.random.default_rng(i))
+                assert n == len(oracle.angles(g.solve(chain.fk(q))[:, [r[2], r[3], r[4]]])) == len(S), q
+                counts.append(n)
+    assert max(counts) >= 6
+    with pytest.raises(ValueError, match="eigenvalues"):
+        ik.General6R(_prismatic_arm(rng), method="determinant")
+    t = robots.dh_table("stanford_arm")
+    with pytest.raises(ValueError, match="two prismatic"):
+        ik.General6R(sk.Chain.from_dh(t.a, t.alpha, t.d, t.theta_offset, "RPPRRR"))
+
+
+def test_calibrated_stanford_arm():
+    """The Stanford arm (RRPRRR) with DH perturbed by N(0, size^2): at 1e-2 and 1e-1 (beyond any
+    family's tolerance: the elimination with d3 as the root) every generating q of 2 000 poses is
+    found; nearer the family (the closed form on the chain itself, Newton-polished, or the
+    elimination) every miss is at the fold theta2 near 0 or pi, where the wrist centre meets the
+    cylinder of radius d2 about axis 1 that bounds the reach from inside (poses the nominal arm
+    cannot reach at all), and misses are below 2%."""
+    t = robots.dh_table("stanford_arm")
+    rng = np.random.default_rng(4242)
+    for size in CALIBRATION_SIZES:
+        p = lambda x: x + size * rng.normal(size=6)  # noqa: E731
+        chain = sk.Chain.from_dh(p(t.a), p(t.alpha), p(t.d), p(t.theta_offset), t.joint_types)
+        Q = rng.uniform(-np.pi, np.pi, (2000, 6))
+        Q[:, 2] = rng.uniform(0.3, 0.8, 2000)
+        sols, index = ik.solve_batch(chain, chain.fk_batch(Q), limits=False)
+        missed = []
+        for i, q in enumerate(Q):
+            S = sols[index == i]
+            if not (len(S) and _wrapped(S - q).max(axis=1).min() <= 1e-6):
+                missed.append(q)
+        if size >= 1e-2:
+            assert not missed, (size, missed[:3])
+        assert len(missed) < 40, (size, len(missed))
+        assert all(abs(np.sin(q[1])) < 0.05 for q in missed), (size, [q for q in missed if abs(np.sin(q[1])) >= 0.05])
+
+
 def test_issue_calibrated_puma_case():
     """The issue's pose: PUMA DH plus 1e-4 N(0, 1) from default_rng(9005), no solution before."""
     t = robots.dh_table("puma560")

@@ -83,8 +83,17 @@ void joint2_invariants(const Axis& j2, const Vec3& r2, const Vec3* b, const Orbi
 int solve_poly3(JointType t, const Poly3& e, Var* roots, double rel_tol) noexcept {
   double q[2], c[2] = {1.0, 1.0}, s[2] = {0.0, 0.0};
   const bool rev = t == JointType::Revolute;
-  const int n = rev ? solve_sin_cos(e.c[2], e.c[1], -e.c[0], q, c, s, rel_tol)
-                    : poly::real_roots_quadratic(e.c[0], e.c[1], e.c[2], q);
+  int n;
+  if (rev) {
+    n = solve_sin_cos(e.c[2], e.c[1], -e.c[0], q, c, s, rel_tol);
+  } else {
+    // a prismatic joint: c0 + c1 u + c2 u² = 0; a discriminant below zero by no more than rel_tol of
+    // its terms (beyond reach by rounding, or by a near family's defect) is the double root
+    const double disc = e.c[1] * e.c[1] - 4.0 * e.c[0] * e.c[2];
+    n = poly::real_roots_quadratic(e.c[0], e.c[1], e.c[2], q);
+    if (n == 0 && e.c[2] != 0.0 && disc < 0.0 && -disc <= rel_tol * (e.c[1] * e.c[1] + 4.0 * std::abs(e.c[0] * e.c[2])))
+      q[0] = -e.c[1] / (2.0 * e.c[2]), n = 1;
+  }
   const bool tangent = n == 1 && (rev || e.c[2] != 0.0);
   for (int k = 0; k < n; ++k) roots[k] = {q[k], c[k], s[k], tangent};
   return n;
@@ -497,7 +506,7 @@ Classification classify(const Chain& chain, double tol) {
 namespace {
 
 /// Why a chain with no closed-form family has no solver: too few degrees of freedom (the rank of
-/// J_s at random configurations), not 6 joints, prismatic joints, or the elimination's reason.
+/// J_s at random configurations), not 6 joints, more than one prismatic joint, or the elimination's reason.
 std::string not_solvable_reason(const Chain& chain, const std::string& general_why) {
   const int n = chain.dof();
   int rank = 0;
@@ -520,9 +529,9 @@ std::string not_solvable_reason(const Chain& chain, const std::string& general_w
     return "its joints give only " + std::to_string(rank) + " independent end-effector motions (the Jacobian's rank at "
            "every configuration tried; e.g. coaxial or redundant axes), so a pose has no isolated solutions";
   if (n != 6) return "inverse kinematics here is for 6-joint chains; this one has " + std::to_string(n);
-  if (!general_why.empty() && general_why.find("revolute") != std::string::npos)
-    return "it has a prismatic joint (" + types_of(chain, 0, 6) + ") and no closed-form family (axes 4, 5, 6 "
-           "meeting, or axes 2, 3, 4 parallel); the general elimination is for 6 revolute joints";
+  if (!general_why.empty() && general_why.find("two prismatic") != std::string::npos)
+    return "it has more than one prismatic joint (" + types_of(chain, 0, 6) + ") and no closed-form family (axes "
+           "4, 5, 6 meeting, or axes 2, 3, 4 parallel); the general elimination takes at most one";
   return general_why;
 }
 
@@ -548,7 +557,8 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
       }
       if (general_ || near_) {
         max_branches_ = 16;
-        for (Axis& a : ax_) a.type = JointType::Revolute;
+        scale_ = geometry(chain).scale;  // (a prismatic joint's limits are checked relative to it)
+        for (int i = 0; i < 6; ++i) ax_[i].type = chain.joint_types()[i];
         return;
       }
     }

@@ -91,10 +91,18 @@ const Eigen::Matrix<double, 9, 16>& right_fit() {
 
 namespace {
 
-void require_6r(const Chain& chain) {
+/// The chain's prismatic joint (−1: none); throws unless it has 6 joints, at most one prismatic.
+int require_6r(const Chain& chain) {
   if (chain.dof() != 6) throw std::invalid_argument("General6R: the chain must have 6 joints");
-  for (const JointType t : chain.joint_types())
-    if (t != JointType::Revolute) throw std::invalid_argument("General6R: every joint must be revolute (6R)");
+  int prismatic = -1;
+  for (int i = 0; i < 6; ++i)
+    if (chain.joint_types()[i] != JointType::Revolute) {
+      if (prismatic >= 0)
+        throw std::invalid_argument("General6R: every joint but one must be revolute (6R, or 5R and 1P); this "
+                                    "chain has two prismatic joints");
+      prismatic = i;
+    }
+  return prismatic;
 }
 
 /// The k-th point of a Weyl sequence on the 6-torus, coordinate j in [0, 1): frac(k √p_j), p_j the
@@ -105,11 +113,17 @@ double weyl(int k, int j) {
   return x - std::floor(x);
 }
 
-/// Joint frames at home: z along the axis, origin on it; e^{θ S_i} = F_i Rz(θ) F_i⁻¹.
+/// Joint frames at home: z along the axis, origin on it; e^{θ S_i} = F_i Rz(θ) F_i⁻¹ (a prismatic
+/// joint: e^{d S_i} = F_i Tz(d) F_i⁻¹, z along its direction, the origin where the previous joint's
+/// is, or the next's: any point would do).
 void joint_frames(const Chain& chain, Mat4* F) {
   for (int i = 0; i < 6; ++i) {
-    const Vec3 w = chain.screws_home()[i].head<3>(), v = chain.screws_home()[i].tail<3>();
-    const Vec3 r = w.cross(v);  // the point of the axis nearest the origin (|w| = 1)
+    const bool slide = chain.joint_types()[i] != JointType::Revolute;
+    const Vec3 w = slide ? Vec3(chain.screws_home()[i].tail<3>()) : Vec3(chain.screws_home()[i].head<3>());
+    const Vec3 v = chain.screws_home()[i].tail<3>();
+    const int near = i > 0 ? i - 1 : 1;  // (never both prismatic: require_6r)
+    const Vec3 r = slide ? Vec3(chain.screws_home()[near].head<3>().cross(chain.screws_home()[near].tail<3>()))
+                         : Vec3(w.cross(v));  // the point of the axis nearest the origin (|w| = 1)
     Vec3 x = (std::abs(w.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(w).normalized();
     F[i] = Mat4::Identity();
     F[i].block<3, 1>(0, 0) = x, F[i].block<3, 1>(0, 1) = w.cross(x), F[i].block<3, 1>(0, 2) = w;
@@ -119,19 +133,32 @@ void joint_frames(const Chain& chain, Mat4* F) {
 
 }  // namespace
 
-General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain), method_(method) {
-  require_6r(chain);
-  // (1) the self-check on every grouping; the candidates are the regular ones, of those without a
-  // shared θ3 if any, and of those the accurate ones if any
+General6R::General6R(const Chain& chain, General6RMethod method)
+    : chain_(chain), prismatic_(require_6r(chain)), method_(method) {
+  if (prismatic_ >= 0 && method_ == General6RMethod::Determinant)
+    throw std::invalid_argument("General6R: with a prismatic joint the method is the eigenvalues (det M(d) is "
+                                "a polynomial in the joint's displacement, not a trigonometric one)");
+  if (prismatic_ >= 0) method_ = General6RMethod::Eigenvalues;
+  // (1) the self-check on every grouping (with a prismatic joint: those that make it θ3, the root);
+  // the candidates are the regular ones, of those without a shared θ3 if any, and of those the
+  // accurate ones if any
   Probe quality[kVariants];
-  for (int i = 0; i < kVariants; ++i) quality[i] = setup(variant_at(i));
+  for (int i = 0; i < kVariants; ++i) {
+    int roles[6];
+    variant_at(i).roles(roles);
+    if (prismatic_ < 0 || roles[2] == prismatic_) quality[i] = setup(variant_at(i));
+    else quality[i].regular = false;
+  }
   auto rank = [](const Probe& p) { return p.regular ? (p.shared ? 2 : 0) + (p.accurate() ? 0 : 1) : 4; };
   int top = 4;
   for (const Probe& p : quality) top = std::min(top, rank(p));
   if (top == 4)
     throw std::invalid_argument(
-        "General6R: the elimination is degenerate for every grouping of the joints (it failed its self-check "
-        "with each joint eliminated in turn): the chain is not a regular 6R (e.g. coaxial or degenerate axes)");
+        prismatic_ < 0 ? "General6R: the elimination is degenerate for every grouping of the joints (it failed its "
+                         "self-check with each joint eliminated in turn): the chain is not a regular 6R (e.g. coaxial "
+                         "or degenerate axes)"
+                       : "General6R: no grouping of the joints has the prismatic joint as its root (θ3: joint 3, or "
+                         "joint 4 from the tool) and passes the self-check");
   // (2) the candidates on a survey of kSurvey poses (q of a Weyl sequence, spread over the torus):
   // the one that misses the fewest generating q, then the one whose determinant resolves the most
   // poses (a pose redone by the eigenvalues costs ~3 solves; clusters of close roots, as near
@@ -163,10 +190,18 @@ General6R::General6R(const Chain& chain, General6RMethod method) : chain_(chain)
 }
 
 General6R::General6R(const Chain& chain, const General6RVariant& variant, General6RMethod method)
-    : chain_(chain), method_(method) {
-  require_6r(chain);
+    : chain_(chain), prismatic_(require_6r(chain)), method_(method) {
   if (!(variant.first == 0 || variant.first == 4 || variant.first == 5))
     throw std::invalid_argument("General6R: the variant's first joint must be 0, 4 or 5");
+  if (prismatic_ >= 0) {
+    int roles[6];
+    variant.roles(roles);
+    if (roles[2] != prismatic_)
+      throw std::invalid_argument("General6R: the prismatic joint must be the grouping's root θ3");
+    if (method_ == General6RMethod::Determinant)
+      throw std::invalid_argument("General6R: with a prismatic joint the method is the eigenvalues");
+    method_ = General6RMethod::Eigenvalues;
+  }
   if (!setup(variant).regular)
     throw std::invalid_argument("General6R: the elimination is degenerate for this grouping of the joints (it "
                                 "failed its self-check)");
@@ -203,11 +238,13 @@ void General6R::fit(const General6RVariant& variant) {
   slot_[0] = (a + 1) % 6, slot_[1] = a, slot_[2] = (a + 5) % 6;
   const Mat4 &L0 = K[(a + 2) % 6], &L1 = K[(a + 3) % 6], &L2 = K[(a + 4) % 6];
   // fixed offsets (irrational multiples of π): solutions at θ' = π, where a half-angle tangent is
-  // infinite, are then unlikely
-  offset_[0] = 0.5 * (std::sqrt(5.0) - 1.0), offset_[1] = std::sqrt(2.0) - 1.0, offset_[2] = 0.5 * std::sqrt(3.0) - 0.2;
+  // infinite, are then unlikely (a prismatic root: none)
+  offset_[0] = prismatic_ >= 0 ? 0.0 : 0.5 * (std::sqrt(5.0) - 1.0), offset_[1] = std::sqrt(2.0) - 1.0,
+  offset_[2] = 0.5 * std::sqrt(3.0) - 0.2;
   for (int i = 0; i < 3; ++i) offset_cos_[i] = std::cos(offset_[i]), offset_sin_[i] = std::sin(offset_[i]);
   // left side: Rz(θ3) L0 Rz(θ4) L1 Rz(θ5) L2 on the 64-point grid of (θ3', θ4', θ5'), fitted in the
-  // basis (1, c3', s3') ⊗ X45(θ4', θ5')
+  // basis (1, c3', s3') ⊗ X45(θ4', θ5'); a prismatic root: Tz(d3) L0 …, in (1, d3, d3²) ⊗ X45 (d3
+  // in units of the reach; the 14 quantities are at most quadratic in it), d3 = ±1, ±1/3
   Eigen::Matrix<double, 64, 27> B;
   Eigen::Matrix<double, 64, 14> Y;
   auto shifted = [](double c, double s, double off, double& co, double& so) {
@@ -218,12 +255,20 @@ void General6R::fit(const General6RVariant& variant) {
       for (int e = 0; e < 4; ++e) {
         const int row = 16 * ia + 4 * b + e;
         const Vec9 x = products(kGridC[b], kGridS[b], kGridC[e], kGridS[e]);
-        B.row(row) << x.transpose(), kGridC[ia] * x.transpose(), kGridS[ia] * x.transpose();
         double c3, s3, c4, s4, c5, s5;
-        shifted(kGridC[ia], kGridS[ia], offset_[0], c3, s3);
         shifted(kGridC[b], kGridS[b], offset_[1], c4, s4);
         shifted(kGridC[e], kGridS[e], offset_[2], c5, s5);
-        const Cols34 X = (rz(c3, s3) * L0 * rz(c4, s4) * L1 * rz(c5, s5) * L2).rightCols<2>();
+        Mat4 R3;
+        if (prismatic_ >= 0) {
+          const double d = -1.0 + 2.0 * ia / 3.0;
+          B.row(row) << x.transpose(), d * x.transpose(), d * d * x.transpose();
+          R3 = Mat4::Identity(), R3(2, 3) = d;
+        } else {
+          B.row(row) << x.transpose(), kGridC[ia] * x.transpose(), kGridS[ia] * x.transpose();
+          shifted(kGridC[ia], kGridS[ia], offset_[0], c3, s3);
+          R3 = rz(c3, s3);
+        }
+        const Cols34 X = (R3 * L0 * rz(c4, s4) * L1 * rz(c5, s5) * L2).rightCols<2>();
         Y.row(row) = quantities(X).transpose();
       }
   left_ = (fit_operator(B) * Y).transpose();
@@ -246,7 +291,10 @@ General6R::Probe General6R::setup(const General6RVariant& variant) {
   return quality;
 }
 
-bool General6R::probe(const double* q, Probe& quality) const {
+bool General6R::probe(const double* q_in, Probe& quality) const {
+  // angles in (−π, π]; a prismatic joint's displacement: that times a third of the reach
+  double q[6];
+  for (int j = 0; j < 6; ++j) q[j] = j == prismatic_ ? q_in[j] * scale_ / 3.0 : q_in[j];
   const Eigen::Map<const Eigen::Matrix<double, 6, 1>> qv(q);
   double sols[16 * 6];
   int k = 0;
@@ -259,7 +307,9 @@ bool General6R::probe(const double* q, Probe& quality) const {
   bool found = false;
   for (int s = 0; s < k && !found; ++s) {
     double d = 0.0;
-    for (int j = 0; j < 6; ++j) d = std::max(d, std::abs(std::remainder(sols[6 * s + j] - q[j], kTwoPi)));
+    for (int j = 0; j < 6; ++j)
+      d = std::max(d, j == prismatic_ ? std::abs(sols[6 * s + j] - q[j]) / scale_
+                                      : std::abs(std::remainder(sols[6 * s + j] - q[j], kTwoPi)));
     found = d <= 1e-6;
   }
   if (!found) ++quality.missed;
@@ -267,7 +317,9 @@ bool General6R::probe(const double* q, Probe& quality) const {
   // that keep joint 5): its roots are all double, where the null vectors are the least reliable
   for (int s = 0; s < k; ++s)
     for (int t = s + 1; t < k; ++t)
-      if (std::abs(std::remainder(sols[6 * s + role_[2]] - sols[6 * t + role_[2]], kTwoPi)) <= 1e-8) quality.shared = true;
+      if (role_[2] == prismatic_ ? std::abs(sols[6 * s + role_[2]] - sols[6 * t + role_[2]]) <= 1e-8 * scale_
+                                 : std::abs(std::remainder(sols[6 * s + role_[2]] - sols[6 * t + role_[2]], kTwoPi)) <= 1e-8)
+        quality.shared = true;
   return found;
 }
 
@@ -462,6 +514,23 @@ int determinant_roots(const Coeffs* C, double* th, bool* dbl, bool* unresolved) 
   return poly::trig_real_roots(a, b, 8, th, 1e-6, dbl, unresolved, 1e-12);
 }
 
+/// The real eigenvalues (imaginary part within 1e-6 (1 + |x|)) of the quadratic M0 + x M1 + x² M2
+/// (12 × 12, lu2 = LU of M2): its 24 × 24 companion matrix (fixed size, no allocation).
+int companion_real_eigenvalues(const Mat12* M, const Eigen::PartialPivLU<Mat12>& lu2, double* x) {
+  Eigen::Matrix<double, 24, 24> Cm = Eigen::Matrix<double, 24, 24>::Zero();
+  Cm.topRightCorner<12, 12>().setIdentity();
+  Cm.bottomLeftCorner<12, 12>() = -lu2.solve(M[0]);
+  Cm.bottomRightCorner<12, 12>() = -lu2.solve(M[1]);
+  const Eigen::EigenSolver<Eigen::Matrix<double, 24, 24>> es(Cm, false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("General6R: the eigenvalue iteration did not converge");
+  int n = 0;
+  for (int k = 0; k < 24; ++k) {
+    const std::complex<double> v = es.eigenvalues()[k];
+    if (std::abs(v.imag()) <= 1e-6 * (1.0 + std::abs(v))) x[n++] = v.real();
+  }
+  return n;
+}
+
 /// θ3' with det M(θ3') = 0 from the eigenvalues: M(x3) (1 + x3²) = M0 + x3 M1 + x3² M2 in the
 /// half-angle tangent x3 = tan(θ3'/2); the eigenvalues of the 24 × 24 companion matrix of M2⁻¹ M(x)
 /// (fixed size, no allocation), or with M2 ill-conditioned (a solution near θ3' = π) of the QZ
@@ -471,16 +540,9 @@ int eigenvalue_roots(const Coeffs* C, double* th) {
   const Mat12 M[3] = {lift(C[0] + C[1]), lift(2.0 * C[2]), lift(C[0] - C[1])};
   const Eigen::PartialPivLU<Mat12> lu2(M[2]);
   if (lu2.rcond() > 1e-9) {
-    Eigen::Matrix<double, 24, 24> Cm = Eigen::Matrix<double, 24, 24>::Zero();
-    Cm.topRightCorner<12, 12>().setIdentity();
-    Cm.bottomLeftCorner<12, 12>() = -lu2.solve(M[0]);
-    Cm.bottomRightCorner<12, 12>() = -lu2.solve(M[1]);
-    const Eigen::EigenSolver<Eigen::Matrix<double, 24, 24>> es(Cm, false);
-    if (es.info() != Eigen::Success) throw std::runtime_error("General6R: the eigenvalue iteration did not converge");
-    for (int k = 0; k < 24; ++k) {
-      const std::complex<double> x = es.eigenvalues()[k];
-      if (std::abs(x.imag()) <= 1e-6 * (1.0 + std::abs(x))) th[nth++] = 2.0 * std::atan(x.real());
-    }
+    double x[24];
+    const int n = companion_real_eigenvalues(M, lu2, x);
+    for (int k = 0; k < n; ++k) th[nth++] = 2.0 * std::atan(x[k]);
   } else {
     const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen({M[0], M[1], M[2]});
     for (int k = 0; k < eig.values.size() && nth < 24; ++k) {
@@ -490,6 +552,26 @@ int eigenvalue_roots(const Coeffs* C, double* th) {
     if (eig.infinite > 0 && nth < 24) th[nth++] = M_PI;
   }
   return nth;
+}
+
+/// A prismatic root: M(d) = C0 + d C1 + d² C2 (lifted) has a singular d² coefficient (only p·p and
+/// the last 3 quantities are quadratic in d), so d = σ + 1/y: y² M(σ + 1/y) = y² M(σ) + y (M1 +
+/// 2σ M2) + M2, whose leading coefficient M(σ) is regular for σ not a root (two fixed σ tried);
+/// the companion's real eigenvalues y give d (y = 0: d infinite, no solution).
+int displacement_roots(const Coeffs* C, double* th) {
+  const Mat12 A = lift(C[0]), B = lift(C[1]), Q = lift(C[2]);
+  for (const double sigma : {0.3819660112501051, -0.7071067811865476}) {
+    const Mat12 M[3] = {Q, B + 2.0 * sigma * Q, A + sigma * B + sigma * sigma * Q};
+    const Eigen::PartialPivLU<Mat12> lu2(M[2]);
+    if (!(lu2.rcond() > 1e-9)) continue;
+    double y[24];
+    const int n = companion_real_eigenvalues(M, lu2, y);
+    int nth = 0;
+    for (int k = 0; k < n; ++k)
+      if (std::abs(y[k]) > 1e-12) th[nth++] = sigma + 1.0 / y[k];
+    return nth;
+  }
+  throw std::runtime_error("General6R: the displacement's pencil is singular");
 }
 
 }  // namespace
@@ -566,7 +648,7 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
       std::copy(th_det, th_det + nth, th), std::copy(dbl_det, dbl_det + nth, dbl);
     } else {
       try {
-        nth = eigenvalue_roots(C, th);
+        nth = prismatic_ >= 0 ? displacement_roots(C, th) : eigenvalue_roots(C, th);
       } catch (const std::runtime_error&) {
         if (nth_det < 0) throw;
         nth = nth_det;  // the fallback's iteration failed: the determinant's roots after all
@@ -577,7 +659,8 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
     bool retry = false;
     PivotOrder order;  // each root's row order is the next one's hint
     for (int k = 0; k < nth && nroots < 24 && !retry; ++k) {
-      const double ck = std::cos(th[k]), sk = std::sin(th[k]);
+      // (1, c3', s3') at the root; a prismatic root: (1, d3, d3²)
+      const double ck = prismatic_ >= 0 ? th[k] : std::cos(th[k]), sk = prismatic_ >= 0 ? th[k] * th[k] : std::sin(th[k]);
       const Reduced R(C, ck, sk, order);
       order = R.order;
       auto keep = [&](const Vec12& z) {
@@ -647,7 +730,7 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
       cq[jr[role]] = c * offset_cos_[i] - s * offset_sin_[i], sq[jr[role]] = s * offset_cos_[i] + c * offset_sin_[i];
     };
     shifted(2, c3, s3, 0), shifted(3, c4, s4, 1), shifted(4, c5, s5, 2);
-    q[jr[2]] = u3 + offset_[0], q[jr[3]] = 2.0 * detail::atan2(n4, e4) + offset_[1];
+    q[jr[2]] = prismatic_ >= 0 ? u3 * scale_ : u3 + offset_[0], q[jr[3]] = 2.0 * detail::atan2(n4, e4) + offset_[1];
     q[jr[4]] = 2.0 * detail::atan2(n5, e5) + offset_[2];
     const Eigen::Matrix<double, 4, 1> x12 =
         (PA.leftCols<9>() + c3 * PA.middleCols<9>(9) + s3 * PA.rightCols<9>()) * products(c4, s4, c5, s5);
@@ -659,9 +742,14 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
     // current axis S_e(q) (column e of J_s(q), which does not depend on θe): the angle it turns a
     // vector x ⊥ that axis by
     const int e = jr[5];
-    cq[e] = 1.0, sq[e] = 0.0;
+    cq[e] = 1.0, sq[e] = 0.0, q[e] = 0.0;
     Jacobian J;
-    const Mat4 F0 = chain_.fk_cos_sin(cq, sq, &J);
+    Mat4 F0;
+    if (prismatic_ >= 0) {  // (fk_cos_sin is for revolute joints)
+      J = chain_.jacobian_space(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(q), F0);
+    } else {
+      F0 = chain_.fk_cos_sin(cq, sq, &J);
+    }
     const Vec3 w = J.col(e).head<3>();
     const Vec3 x = (std::abs(w.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(w).normalized();
     const Vec3 y = T.topLeftCorner<3, 3>() * (F0.topLeftCorner<3, 3>().transpose() * x);
@@ -672,19 +760,21 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
     const detail::NewtonStart start{cq, sq, e == 5 ? &J : nullptr, nullptr};
     double error0 = 0.0;  // the candidate's pose error (position relative to the reach, rotation)
     if (probe) {
-      const Mat4 F = chain_.fk_cos_sin(cq, sq);
+      const Mat4 F = prismatic_ >= 0 ? chain_.fk(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(q)) : chain_.fk_cos_sin(cq, sq);
       const Vec3 dw = lie::vee3(T.topLeftCorner<3, 3>() * F.topLeftCorner<3, 3>().transpose());
       error0 = std::max((T.topRightCorner<3, 1>() - F.topRightCorner<3, 1>()).norm() / scale_, dw.norm());
     }
-    if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2, &start)) continue;  // kept at 1e-10
+    if (!detail::refine_on_fk(chain_, T, q, -1, scale_, 8, 1e-2, prismatic_ >= 0 ? nullptr : &start))
+      continue;  // kept at 1e-10
     if (probe) probe->raw_error = std::max(probe->raw_error, error0);
-    for (double& a : q) a = wrap_angle(a);
+    for (int j = 0; j < 6; ++j)
+      if (j != prismatic_) q[j] = wrap_angle(q[j]);
     bool dup = false;
     for (int s = 0; s < count && !dup; ++s) {
       double dist = 0.0;
       for (int j = 0; j < 6; ++j) {
         const double dj = std::abs(q[j] - found[s][j]);
-        dist = std::max(dist, std::min(dj, kTwoPi - dj));
+        dist = std::max(dist, j == prismatic_ ? dj / scale_ : std::min(dj, kTwoPi - dj));
       }
       dup = dist <= 1e-7;
     }

@@ -55,7 +55,10 @@ struct General6RVariant {
 /// The equations above are one grouping of the joints (General6RVariant{false, 0}); special axes
 /// (intersecting, parallel: a_i = 0, α_i = 0 or π) can make it degenerate (B loses rank, det M
 /// vanishes identically), and another grouping then is regular: the loop started at joint 5 or 6,
-/// or the reversed loop, so that the special pairs fall where they do no harm.
+/// or the reversed loop, so that the special pairs fall where they do no harm. One prismatic joint
+/// (e.g. RRPRRR) is allowed as the root of a grouping that makes it θ3: the left side is then
+/// quadratic in its displacement d3 (in units of the reach), M(d3) = M0 + d3 M1 + d3² M2, solved by
+/// the eigenvalues of d3 = σ + 1/y (M's d3² coefficient is singular); the method is Eigenvalues.
 class General6R {
  public:
   /// The 6 groupings tried, in order: each joint eliminated once.
@@ -69,14 +72,15 @@ class General6R {
   /// before their Newton polish; of those, on a survey of 16 more poses, the one that misses the
   /// fewest, then redoes the fewest by the eigenvalues (the fastest), then the most accurate. Auto
   /// becomes Eigenvalues if the determinant could not resolve three in four of the poses, else
-  /// Determinant. Throws std::invalid_argument unless the chain has 6 revolute joints and some
-  /// grouping passes (e.g. not for coaxial or degenerate chains).
+  /// Determinant. Throws std::invalid_argument unless the chain has 6 joints, at most one of them
+  /// prismatic (then only the groupings with it as θ3, and not with Determinant), and some grouping
+  /// passes (e.g. not for coaxial or degenerate chains).
   explicit General6R(const Chain& chain, General6RMethod method = General6RMethod::Auto);
   /// This grouping only (Auto: Determinant); throws std::invalid_argument if it fails the self-check.
   General6R(const Chain& chain, const General6RVariant& variant,
             General6RMethod method = General6RMethod::Auto);
 
-  /// All real solutions for T (angles in (−π, π], limits not applied), at most 16, distinct to
+  /// All real solutions for T (angles in (−π, π], a displacement as is; limits not applied), at most 16, distinct to
   /// 1e-7; writes min(k, capacity) rows of 6 to out and returns k.
   int solve(const Mat4& T, double* out, int capacity) const;
 
@@ -104,6 +108,7 @@ class General6R {
   int solve_impl(const Mat4& T, double* out, int capacity, Probe* probe) const;
 
   Chain chain_;
+  int prismatic_ = -1;  // the prismatic joint (then the root θ3 is its displacement d3), or −1
   General6RVariant variant_;
   int role_[6];                         // the chain's joint in each role θ1 … θ6
   Mat4 Kinv_[6];                        // inverses of the loop's links (in units of scale_), Kinv_[5] per pose
