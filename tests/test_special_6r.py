@@ -619,3 +619,39 @@ def test_solve_batch_with_threads_that_cannot_start(tmp_path):
         "print('ok')\n")
     res = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0 and res.stdout.strip() == "ok", res.stderr[-2000:]
+
+
+@pytest.mark.parametrize("name", ("puma560", "kinova_gen3_lite", "calibrated_ur5", "stanford_calibrated"))
+def test_adversarial_options_and_poses(name):
+    """Bad option values are refused by name; poses beyond any reach (1e3 … 1e300 m away) and
+    limits 1e-300 wide give documented empty results (an 'unreachable' or 'outside_limits'
+    diagnosis), never NaN rows or a crash; huge q_ref entries change the order only."""
+    rng = np.random.default_rng(99)
+    t = robots.dh_table("stanford_arm")
+    chain = {"puma560": lambda: robots.get("puma560"), "kinova_gen3_lite": lambda: arm("kinova_gen3_lite"),
+             "calibrated_ur5": lambda: _calibrated("ur5", 1e-4, rng),
+             "stanford_calibrated": lambda: sk.Chain.from_dh(*(x + 0.02 * rng.normal(size=6) for x in
+                                                             (t.a, t.alpha, t.d, t.theta_offset)), t.joint_types)}[name]()
+    q = _sample_q(chain, rng, 1)[0]
+    T = chain.fk(q)
+    for bad in (0, -1, 2.5, np.nan, np.inf, "3", [2]):
+        with pytest.raises(ValueError, match="max_solutions"):
+            ik.solve(chain, T, max_solutions=bad)
+        with pytest.raises(ValueError, match="max_solutions"):
+            ik.solve_batch(chain, T[None], max_solutions=bad)
+    for far in (1e3, 1e155, 1e300):
+        Tf = T.copy()
+        Tf[:3, 3] = far * np.array([0.6, -0.8, 0.0])
+        S, why = ik.solve(chain, Tf, explain=True)
+        assert S.shape == (0, 6) and why.status == "unreachable", (far, why)
+        S, idx = ik.solve_batch(chain, np.stack([Tf, T, Tf]), num_threads=2, limits=False)
+        assert np.all(idx == 1) and np.all(np.isfinite(S)) and len(S)
+    # limits 1e-300 wide around q: the generating q itself (to rounding) is the only point inside
+    lower, upper = q - 1e-300, q + 1e-300
+    tight = sk.Chain.from_screws(chain.screws_home, chain.fk(np.zeros(6)), chain.joint_types, lower=lower, upper=upper)
+    S, why = ik.solve(tight, T, explain=True)
+    assert np.all(np.isfinite(S))
+    assert (len(S) and np.all(S >= lower - 1e-12) and np.all(S <= upper + 1e-12)) or why.status == "outside_limits"
+    S = ik.solve(chain, T, q_ref=np.full(6, 1e10), limits=False)
+    R = ik.solve(chain, T, limits=False)
+    assert len(S) == len(R) and all(_wrapped(R - s).max(axis=1).min() <= 1e-9 for s in S)

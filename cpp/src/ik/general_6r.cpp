@@ -556,11 +556,12 @@ int eigenvalue_roots(const Coeffs* C, double* th) {
 
 /// A prismatic root: M(d) = C0 + d C1 + d² C2 (lifted) has a singular d² coefficient (only p·p and
 /// the last 3 quantities are quadratic in d), so d = σ + 1/y: y² M(σ + 1/y) = y² M(σ) + y (M1 +
-/// 2σ M2) + M2, whose leading coefficient M(σ) is regular for σ not a root (two fixed σ tried);
-/// the companion's real eigenvalues y give d (y = 0: d infinite, no solution).
+/// 2σ M2) + M2, whose leading coefficient M(σ) is regular for σ not a root (three fixed σ tried,
+/// else the QZ pencil of M(d) itself); the companion's real eigenvalues y give d (y = 0: d
+/// infinite, no solution).
 int displacement_roots(const Coeffs* C, double* th) {
   const Mat12 A = lift(C[0]), B = lift(C[1]), Q = lift(C[2]);
-  for (const double sigma : {0.3819660112501051, -0.7071067811865476}) {
+  for (const double sigma : {0.3819660112501051, -0.7071067811865476, 1.3247179572447460}) {
     const Mat12 M[3] = {Q, B + 2.0 * sigma * Q, A + sigma * B + sigma * sigma * Q};
     const Eigen::PartialPivLU<Mat12> lu2(M[2]);
     if (!(lu2.rcond() > 1e-9)) continue;
@@ -571,7 +572,14 @@ int displacement_roots(const Coeffs* C, double* th) {
       if (std::abs(y[k]) > 1e-12) th[nth++] = sigma + 1.0 / y[k];
     return nth;
   }
-  throw std::runtime_error("General6R: the displacement's pencil is singular");
+  // M(σ) singular at all three (det M(d) ≡ 0 within rounding: e.g. a pose far out of reach)
+  const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen({A, B, Q});
+  int nth = 0;
+  for (int k = 0; k < eig.values.size() && nth < 24; ++k) {
+    const std::complex<double> d = eig.values[k];
+    if (std::abs(d.imag()) <= 1e-6 * (1.0 + std::abs(d))) th[nth++] = d.real();
+  }
+  return nth;
 }
 
 }  // namespace
