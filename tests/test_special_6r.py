@@ -655,3 +655,33 @@ def test_adversarial_options_and_poses(name):
     S = ik.solve(chain, T, q_ref=np.full(6, 1e10), limits=False)
     R = ik.solve(chain, T, limits=False)
     assert len(S) == len(R) and all(_wrapped(R - s).max(axis=1).min() <= 1e-9 for s in S)
+
+
+def test_diagnosis_names_the_blocking_joints():
+    """explain=True on a pose whose every solution has some joint outside the limits: status
+    'outside_limits', and blocking counts, per joint, the unlimited solutions with no 2 pi copy of
+    that joint inside its limits (counted here independently); a reachable pose inside them is
+    'solved', an unreachable one 'unreachable'."""
+    rng = np.random.default_rng(123)
+    base = robots.get("puma560")
+    lower, upper = np.full(6, -0.6), np.full(6, 0.6)
+    chain = sk.Chain.from_screws(base.screws_home, base.fk(np.zeros(6)), "RRRRRR", lower=lower, upper=upper)
+    seen = 0
+    for _ in range(40):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        T = chain.fk(q)
+        S, why = ik.solve(chain, T, explain=True)
+        unlimited = ik.solve(chain, T, limits=False)
+        k = np.arange(-3, 4)[:, None, None]
+        inside = np.any((unlimited[None] + 2 * np.pi * k >= lower - 1e-12) & (unlimited[None] + 2 * np.pi * k <= upper + 1e-12), axis=0)
+        if len(S):
+            assert why.status == "solved"
+            continue
+        assert why.status == "outside_limits" and len(unlimited)
+        expected = {j: int(c) for j, c in enumerate((~inside).sum(axis=0)) if c}
+        assert why.blocking == expected, (why.blocking, expected)
+        seen += 1
+    assert seen >= 20
+    Tf = chain.fk(np.zeros(6))
+    Tf[:3, 3] = [5.0, 0.0, 0.0]
+    assert ik.solve(chain, Tf, explain=True)[1].status == "unreachable"

@@ -207,7 +207,16 @@ pose_index (K,)) computed in C++ threads with the GIL released.)doc")
            "(solutions (k, 6), flags (k,)[, free intervals (k, 4): θ4's range for wrist-singular rows, then q1's for "
            "position-singular rows, NaN else])")
       .def("solve_batch", &solve_many, arg("Ts"), arg("num_threads") = 0, arg("limits") = true,
-           arg("all_copies") = false, arg("max_solutions") = 0);
+           arg("all_copies") = false, arg("max_solutions") = 0)
+      .def(
+          "joints_inside",
+          [](const ClosedFormIK& s, py::handle q) {
+            const Eigen::VectorXd v = as_vector(q, "q", 6);
+            py::array_t<bool> out = new_array<bool>({6});
+            for (int j = 0; j < 6; ++j) out.mutable_data()[j] = s.joint_inside(j, v[j]);
+            return out;
+          },
+          arg("q"), "(6,) bool: each joint inside its limits (a revolute angle: some 2π copy of it), to 1e-12.");
 }
 
 }  // namespace screwkit::bind

@@ -86,14 +86,6 @@ class Diagnosis:
     free_intervals: Dict[int, np.ndarray] = field(default_factory=dict)
 
 
-def _inside(chain: Chain, q: np.ndarray, j: int) -> bool:
-    lo, hi = chain.lower[j], chain.upper[j]
-    if chain.joint_types[j] == "P":
-        return lo - 1e-12 <= q[j] <= hi + 1e-12
-    k = np.ceil((lo - 1e-12 - q[j]) / (2 * np.pi))
-    return bool(q[j] + 2 * np.pi * k <= hi + 1e-12)
-
-
 def _diagnose(chain: Chain, solver: Solver, T, sols, free, limits: bool) -> Diagnosis:
     reversed_family = solver.classification.reversed
     free = {2 if reversed_family else 3: free[:, :2], 5 if reversed_family else 0: free[:, 2:]}
@@ -105,9 +97,8 @@ def _diagnose(chain: Chain, solver: Solver, T, sols, free, limits: bool) -> Diag
                          {}, free)
     blocking: Dict[int, int] = {}
     for q in unlimited:
-        for j in range(chain.dof):
-            if not _inside(chain, q, j):
-                blocking[j] = blocking.get(j, 0) + 1
+        for j in np.flatnonzero(~solver.joints_inside(q)):
+            blocking[int(j)] = blocking.get(int(j), 0) + 1
     joints = ", ".join(f"joint {j} ({c} of {len(unlimited)})" for j, c in sorted(blocking.items()))
     return Diagnosis("outside_limits", f"{len(unlimited)} solution(s) without joint limits, none inside them: "
                      f"{joints or 'at a singular wrist, no representative inside the limits'}",

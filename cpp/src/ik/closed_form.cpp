@@ -1197,16 +1197,22 @@ bool ClosedFormIK::wrist_within_limits(const Mat4& T, double* q, bool keep, doub
   return true;
 }
 
+namespace {
+
+/// The lowest 2π copy of the angle q at or above lo − eps.
+double first_copy_above(double q, double lo, double eps) { return q + kTwoPi * std::ceil((lo - eps - q) / kTwoPi); }
+
+}  // namespace
+
+bool ClosedFormIK::joint_inside(int j, double q) const noexcept {
+  const double lo = chain_.lower()[j], hi = chain_.upper()[j];
+  if (chain_.joint_types()[j] != JointType::Revolute) return q >= lo - 1e-12 * scale_ && q <= hi + 1e-12 * scale_;
+  return !(hi - lo < kTwoPi) || first_copy_above(q, lo, 1e-12) <= hi + 1e-12;
+}
+
 bool ClosedFormIK::inside_limits(const double* q, std::uint8_t flags) const {
-  for (int j = 0; j < 6; ++j) {
-    if ((flags & kWristSingular) && (j == 3 || j == 5)) continue;
-    const double lo = chain_.lower()[j], hi = chain_.upper()[j];
-    if (ax_[j].type != JointType::Revolute) {
-      if (!(q[j] >= lo - 1e-12 * scale_ && q[j] <= hi + 1e-12 * scale_)) return false;
-    } else if (hi - lo < kTwoPi && !(q[j] + kTwoPi * std::ceil((lo - 1e-12 - q[j]) / kTwoPi) <= hi + 1e-12)) {
-      return false;
-    }
-  }
+  for (int j = 0; j < 6; ++j)
+    if (!((flags & kWristSingular) && (j == 3 || j == 5)) && !joint_inside(j, q[j])) return false;
   if (!(flags & kWristSingular)) return true;
   double piece[2][2];  // θ4 and θ6 move together (see wrist_within_limits): either sign of σ
   for (double sigma : {1.0, -1.0})
@@ -1430,12 +1436,12 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
         // the copy in the turn next to the finite bound, with none the angle in (−π, π]
         const int k = copies(j);
         if (k > 1 || (std::isfinite(lo) && std::isfinite(hi))) {
-          double v = q[j] + kTwoPi * std::ceil((lo - eps - q[j]) / kTwoPi);
+          double v = first_copy_above(q[j], lo, eps);
           for (; v <= hi + eps && ncand[j] < k; v += kTwoPi) cand[j][ncand[j]++] = std::clamp(v, lo, hi);
         } else if (std::isfinite(lo)) {
-          cand[j][ncand[j]++] = q[j] + kTwoPi * std::ceil((lo - eps - q[j]) / kTwoPi);
+          cand[j][ncand[j]++] = first_copy_above(q[j], lo, eps);
         } else if (std::isfinite(hi)) {
-          cand[j][ncand[j]++] = q[j] - kTwoPi * std::ceil((q[j] - hi - eps) / kTwoPi);
+          cand[j][ncand[j]++] = -first_copy_above(-q[j], -hi, eps);  // the highest copy at or below hi
         } else {
           cand[j][ncand[j]++] = q[j];
         }

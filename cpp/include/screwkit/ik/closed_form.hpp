@@ -104,6 +104,9 @@ class ClosedFormIK {
   int max_solutions(bool limits = true, bool all_copies = true) const noexcept;
   /// Number of 2π copies of joint j's angle that its limits hold at most (1 for prismatic joints).
   int copies(int j) const noexcept;
+  /// Whether joint j's value q is inside its limits: some 2π copy of a revolute angle, a prismatic
+  /// displacement itself (both to 1e-12, relative to the arm's size for a displacement).
+  bool joint_inside(int j, double q) const noexcept;
 
   struct Axis {
     JointType type;
