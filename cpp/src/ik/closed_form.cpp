@@ -505,6 +505,13 @@ Classification classify(const Chain& chain, double tol) {
 
 namespace {
 
+/// A pseudo-random number in [−1, 1) from a 64-bit linear congruential generator (Knuth's MMIX
+/// constants; deterministic probes of random configurations).
+double lcg_uniform(std::uint64_t& state) noexcept {
+  state = state * 6364136223846793005ull + 1442695040888963407ull;
+  return static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+}
+
 /// Why a chain with no closed-form family has no solver: too few degrees of freedom (the rank of
 /// J_s at random configurations), not 6 joints, more than one prismatic joint, or the elimination's reason.
 std::string not_solvable_reason(const Chain& chain, const std::string& general_why) {
@@ -515,8 +522,7 @@ std::string not_solvable_reason(const Chain& chain, const std::string& general_w
   for (int trial = 0; trial < 4; ++trial) {
     Eigen::VectorXd q(n);
     for (int j = 0; j < n; ++j) {
-      state = state * 6364136223846793005ull + 1442695040888963407ull;
-      q[j] = (static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0) * M_PI;
+      q[j] = M_PI * lcg_uniform(state);
     }
     Eigen::MatrixXd Jn = chain.jacobian_space(q);
     Jn.bottomRows<3>() /= scale;  // lengths in units of the arm's size
@@ -585,8 +591,7 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
     for (int trial = 0; trial < 4 && best < 1e-9; ++trial) {
       Eigen::VectorXd q(6);
       for (int j = 0; j < 6; ++j) {
-        state = state * 6364136223846793005ull + 1442695040888963407ull;
-        const double u = static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0;  // [−1, 1)
+        const double u = lcg_uniform(state);
         q[j] = (ax_[j].type == JointType::Revolute) ? M_PI * u : 0.5 * scale_ * u;
       }
       Mat4 F;
