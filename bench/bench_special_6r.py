@@ -33,7 +33,7 @@ from screwkit._timing import Op, cycler, fmt_stat, run_interleaved
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"))
 from commercial_arms import ARMS, arm  # noqa: E402
 
-CALIBRATED = ("puma560", "ur5", "kuka_kr16", "abb_irb140")
+CALIBRATED = ("puma560", "ur5", "kuka_kr16", "abb_irb140", "stanford_arm")
 SIZES = (1e-6, 1e-4, 1e-2)
 
 
@@ -47,6 +47,8 @@ def calibrated(name, size, seed):
 def poses(chain, n, seed):
     lo = np.where(np.isfinite(chain.lower), np.maximum(chain.lower, -np.pi), -np.pi)
     hi = np.where(np.isfinite(chain.upper), np.minimum(chain.upper, np.pi), np.pi)
+    slide = np.array([t == "P" for t in chain.joint_types]) & ~np.isfinite(chain.lower)
+    lo, hi = np.where(slide, 0.3, lo), np.where(slide, 0.8, hi)  # an unlimited prismatic joint: 0.3 … 0.8 m
     Q = np.random.default_rng(seed).uniform(lo, hi, (n, 6))
     return Q, chain.fk_batch(Q)
 
@@ -67,24 +69,35 @@ def accuracy(chain, Q, T, S, idx):
     return len(S) / len(Q), found / len(Q), worst
 
 
+def eliminated(chain):
+    """The joint the elimination's grouping eliminates, or what solves the chain instead."""
+    route = ik.Solver(chain).route
+    return ik.General6R(chain).roles[5] if route == "elimination" else f"({route})"
+
+
 def cxx_times(binary, cases, Qs, rounds):
     """{arm name: C++ median µs per pose} from bench_general_6r --arms (the same arms and poses)."""
     with tempfile.TemporaryDirectory() as tmp:
         arms, out = os.path.join(tmp, "arms.txt"), os.path.join(tmp, "times.json")
         with open(arms, "w") as f:
             for (name, chain), Q in zip(cases, Qs):
-                f.write(f"arm {name.replace(' ', '')}\n")
+                if ik.Solver(chain).route != "elimination":
+                    continue
+                f.write(f"arm {name.replace(' ', '')} {chain.joint_types}\n")
                 f.write(" ".join(repr(float(x)) for x in np.ravel(chain.screws_home)) + "\n")
                 f.write(" ".join(repr(float(x)) for x in np.ravel(chain.fk(np.zeros(6)))) + "\n")
                 f.write(f"poses {len(Q)}\n" + "\n".join(" ".join(repr(float(x)) for x in q) for q in Q) + "\n")
-        # a batch covers every pose (~60 µs each at most): per-pose costs differ 4-fold between poses
+        # a batch covers every pose (~100 µs each at most): per-pose costs differ 4-fold between poses
         # the determinant resolves and those it redoes, so shorter batches' medians depend on the mix
-        batch_us = 60.0 * max(len(Q) for Q in Qs)
-        subprocess.run([binary, "--arms", arms, "--json", out, "--rounds", str(rounds), "--batch-us", str(batch_us)],
-                       check=True, stdout=subprocess.DEVNULL)
+        batch_us = 100.0 * max(len(Q) for Q in Qs)
+        run = subprocess.run([binary, "--arms", arms, "--json", out, "--rounds", str(rounds), "--batch-us",
+                              str(batch_us)], stdout=subprocess.DEVNULL)
+        if run.returncode != 0 or not os.path.exists(out):
+            print(f"- {binary} --arms exited with status {run.returncode}: no C++-alone column\n")
+            return {}
         with open(out) as f:
             times = json.load(f)
-    return {name: times[name.replace(" ", "")] for name, _ in cases}
+    return {name: times[name.replace(" ", "")] for name, _ in cases if name.replace(" ", "") in times}
 
 
 def main():
@@ -106,7 +119,7 @@ def main():
         solver = ik.Solver(chain)
         build_ms = (time.perf_counter() - t0) * 1e3
         S, idx = ik.solve_batch(chain, T, num_threads=1, limits=False)
-        rows.append((name, ik.General6R(chain).roles[5] if ik.classify(chain).family == "none" else None, build_ms,
+        rows.append((name, eliminated(chain), build_ms,
                      accuracy(chain, Q, T, S, idx)))
         ops.append(Op(name, "batch", lambda c=chain, Ts=T: ik.solve_batch(c, Ts, num_threads=1, limits=False), len(T)))
         ops.append(Op(name, "single", lambda f=solver.solve, n=cycler(list(T)): f(n(), None, False)))
@@ -122,7 +135,7 @@ def main():
     for name, elim, build_ms, (per_pose, found, worst) in rows:
         c = cxx.get(name)
         direct = f"{c['median_us']:.1f} [{c['p25_us']:.1f}–{c['p75_us']:.1f}] ({c['method']})" if c else "—"
-        print(f"| {name} | {elim if elim is not None else '(closed form)'} | {build_ms:.2f} | {direct} | "
+        print(f"| {name} | {elim} | {build_ms:.2f} | {direct} | "
               f"{fmt_stat(times[(name, 'batch')])} | {fmt_stat(times[(name, 'single')])} | {per_pose:.2f} | "
               f"{found:.4f} | {worst:.1e} |")
 

@@ -171,7 +171,7 @@ def test_bad_input():
     T[0, 0] = np.nan
     with pytest.raises(ValueError):
         ik.general_6r(chain, T)
-    with pytest.raises(ValueError, match="prismatic joint as its root"):  # its family makes the grouping degenerate
+    with pytest.raises(ValueError, match="prismatic joint as its root"):  # its family makes that grouping degenerate
         ik.General6R(robots.get("stanford_arm"))
 
 

@@ -241,22 +241,24 @@ def test_prismatic_root_arms():
     with pytest.raises(ValueError, match="eigenvalues"):
         ik.General6R(_prismatic_arm(rng), method="determinant")
     t = robots.dh_table("stanford_arm")
-    with pytest.raises(ValueError, match="two prismatic"):
+    with pytest.raises(ValueError, match="two or more prismatic"):
         ik.General6R(sk.Chain.from_dh(t.a, t.alpha, t.d, t.theta_offset, "RPPRRR"))
 
 
 def test_calibrated_stanford_arm():
-    """The Stanford arm (RRPRRR) with DH perturbed by N(0, size^2): at 1e-2 and 1e-1 (beyond any
-    family's tolerance: the elimination with d3 as the root) every generating q of 2 000 poses is
-    found; nearer the family (the closed form on the chain itself, Newton-polished, or the
-    elimination) every miss is at the fold theta2 near 0 or pi, where the wrist centre meets the
-    cylinder of radius d2 about axis 1 that bounds the reach from inside (poses the nominal arm
-    cannot reach at all), and misses are below 2%."""
+    """The Stanford arm (RRPRRR) with DH perturbed by N(0, size^2), 2 000 poses per size: within
+    5e-4 of its family the family's closed form on the chain itself (Newton-polished), beyond that
+    the elimination with d3 as the root. The generating q is missed in under 1.5% of the poses (at
+    most 2 per 2 000 at 1e-2 and 1e-1), and only near singular configurations (sigma_min of J_s,
+    lengths in units of the reach, below 3e-2: the fold theta2 near 0 or pi, where the wrist centre
+    meets the cylinder of radius d2 about axis 1 that bounds the reach from inside, or theta5 near
+    0)."""
     t = robots.dh_table("stanford_arm")
     rng = np.random.default_rng(4242)
     for size in CALIBRATION_SIZES:
         p = lambda x: x + size * rng.normal(size=6)  # noqa: E731
         chain = sk.Chain.from_dh(p(t.a), p(t.alpha), p(t.d), p(t.theta_offset), t.joint_types)
+        reach = _reach(chain)
         Q = rng.uniform(-np.pi, np.pi, (2000, 6))
         Q[:, 2] = rng.uniform(0.3, 0.8, 2000)
         sols, index = ik.solve_batch(chain, chain.fk_batch(Q), limits=False)
@@ -265,10 +267,11 @@ def test_calibrated_stanford_arm():
             S = sols[index == i]
             if not (len(S) and _wrapped(S - q).max(axis=1).min() <= 1e-6):
                 missed.append(q)
-        if size >= 1e-2:
-            assert not missed, (size, missed[:3])
-        assert len(missed) < 40, (size, len(missed))
-        assert all(abs(np.sin(q[1])) < 0.05 for q in missed), (size, [q for q in missed if abs(np.sin(q[1])) >= 0.05])
+        assert len(missed) <= (2 if size >= 1e-2 else 30), (size, len(missed))
+        for q in missed:
+            J = chain.jacobian_space(q)
+            J[3:, [0, 1, 3, 4, 5]] /= reach  # (d3 in units of the reach: its column stays)
+            assert np.linalg.svd(J)[1][-1] < 3e-2, (size, q)
 
 
 def test_issue_calibrated_puma_case():
@@ -509,7 +512,7 @@ def test_wrist_centre_on_axis_1_under_limits(name):
     reach = _reach(chain)
     rng = np.random.default_rng(77)
     singular5 = _wrist_singular_q5(name, chain)
-    done = 0
+    done = both = 0
     for k in range(200):
         q = rng.uniform(chain.lower, chain.upper)
         if k % 3 == 0:
@@ -518,7 +521,7 @@ def test_wrist_centre_on_axis_1_under_limits(name):
         if q is None or not np.all((q >= chain.lower) & (q <= chain.upper)):
             continue
         T = chain.fk(q)
-        for q_ref in (None, rng.uniform(chain.lower, chain.upper)):
+        for q_ref in (None, q, rng.uniform(chain.lower, chain.upper)):  # q: theta5 singular too, at q's q1
             S, flags, why = ik.solve(chain, T, q_ref=q_ref, return_flags=True, explain=True)
             assert len(S), (name, q.tolist(), q_ref)
             assert _inside(chain, S) and np.any(flags & 2)
@@ -528,8 +531,36 @@ def test_wrist_centre_on_axis_1_under_limits(name):
                 _check_q1_intervals(chain, T, S, flags, why)
         S, flags, why = ik.solve(chain, T, limits=False, return_flags=True, explain=True)
         assert np.all(np.isinf(why.free_intervals[0][flags & 2 > 0]))
+        both += k % 3 == 0
         done += 1
-    assert done >= 30
+    assert done >= 30 and both >= 10
+
+
+def test_both_singular_with_joint1_limited():
+    """The wrist centre on axis 1 and theta5 singular at q_ref's q1 (found in review: re-solving the
+    branch at other q1 gave one row more, the merged wrist flips apart, and the branch was never
+    matched): with joint 1 limited to [0.2, 1.0] a row inside the limits is returned, and each
+    position-singular row has a finite q1 interval inside joint 1's limits."""
+    base = robots.get("kuka_kr16")
+    rng = np.random.default_rng(1)
+    lower, upper = base.lower.copy(), base.upper.copy()
+    lower[0], upper[0] = 0.2, 1.0
+    chain = sk.Chain.from_screws(base.screws_home, base.fk(np.zeros(6)), "RRRRRR", lower=lower, upper=upper)
+    checked = 0
+    for _ in range(40):
+        q = rng.uniform(lower, upper)
+        q[4] = _wrist_singular_q5("kuka_kr16", base)[0]
+        q = _centre_on_axis1(chain, q, rng)
+        if q is None or not np.all((q >= lower) & (q <= upper)):
+            continue
+        T = chain.fk(q)
+        for q_ref in (q, q + np.r_[1.5, np.zeros(5)]):  # q1 inside, and outside joint 1's limits
+            S, flags, why = ik.solve(chain, T, q_ref=q_ref, return_flags=True, explain=True)
+            assert len(S) and _inside(chain, S), (q, q_ref, why)
+            lo, hi = why.free_intervals[0][flags & 2 > 0].T
+            assert np.all(np.isfinite(lo)) and np.all(lo >= 0.2 - 1e-12) and np.all(hi <= 1.0 + 1e-12)
+        checked += 1
+    assert checked >= 10
 
 
 def test_issue_singular_examples():

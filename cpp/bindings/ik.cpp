@@ -191,7 +191,8 @@ void bind_ik(py::module_& m) {
             std::copy(buf, buf + 6 * k, out.mutable_data());
             return out;
           },
-          arg("T"), "All real solutions (k ≤ 16, 6), each fk-verified to 1e-10; angles in (−π, π].");
+          arg("T"), "All real solutions (k ≤ 16, 6), each fk-verified to 1e-10; angles in (−π, π], a prismatic joint's "
+          "displacement as is.");
 
   py::class_<ClosedFormIK>(m, "Solver", R"doc(Closed-form inverse kinematics for one chain.
 
@@ -200,6 +201,9 @@ solve(T) returns (solutions (k, 6), flags (k,)); solve_batch(Ts) returns (soluti
 pose_index (K,)) computed in C++ threads with the GIL released.)doc")
       .def(py::init(&make_solver), arg("chain"))
       .def_property_readonly("classification", &ClosedFormIK::classification)
+      .def_property_readonly("route", &ClosedFormIK::route,
+                             "What solves the chain: 'closed form', 'elimination' (General6R) or 'near family' (the "
+                             "closed form of a family within 1e-2, Newton-polished).")
       .def("max_solutions", &ClosedFormIK::max_solutions, arg("limits") = true, arg("all_copies") = true,
            "Upper bound of the number of solutions of one pose.")
       .def("solve", &solve_one, arg("T"), arg("q_ref") = py::none(), arg("limits") = true, arg("all_copies") = false,

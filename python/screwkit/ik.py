@@ -20,8 +20,10 @@ branch Newton-refined on the actual chain.
 A 6R chain with no closed-form family (special axes as in the Kinova Jaco 2 and Gen3 lite, xArm6,
 FANUC CRX, Yaskawa HC10, ROKAE xMate; a calibrated arm near a family; a general geometry) is
 solved by the general 6R elimination (``General6R``), with the best-conditioned grouping of its
-joints. Only chains that cannot have isolated solutions (fewer than 6 independent motions, e.g.
-coaxial axes), that do not have 6 joints, or that have prismatic joints and no family raise.
+joints; so is one with a single prismatic joint (RRPRRR as the Stanford arm; near a family, within
+5e-4, that family's closed form on the chain, Newton-polished). Only chains that cannot have
+isolated solutions (fewer than 6 independent motions, e.g. coaxial axes), that do not have 6
+joints, or that have two or more prismatic joints and no family raise.
 
 Every returned solution is FK-verified: position within 1e-10 of the arm's reach, rotation within
 1e-10 rad. With ``limits=True`` revolute angles are wrapped into the chain's limits: each branch
@@ -167,7 +169,9 @@ def general_6r(chain: Chain, T) -> np.ndarray:
     Newton polish, then, on a survey of 16 more poses, the one that misses the fewest generating
     angles, then redoes the fewest poses by the eigenvalues (the fastest). ``method='auto'`` (the
     default) then uses the eigenvalues directly if the determinant could not resolve three in four
-    of the survey's poses. Chains with a closed-form family (``classify(chain).family != 'none'``) are
+    of the survey's poses (``General6R(chain, eliminate=j)`` takes that grouping as it is, without
+    the survey: 'auto' is then the determinant). One prismatic joint is allowed: the grouping that
+    makes it theta3, its displacement the root (eigenvalues of M(d3) = M0 + d3 M1 + d3^2 M2). Chains with a closed-form family (``classify(chain).family != 'none'``) are
     solved in closed form here; every other 6R chain by the elimination. This is
     ``solve(chain, T, limits=False)``."""
     return solve(chain, T, limits=False)

@@ -535,7 +535,7 @@ std::string not_solvable_reason(const Chain& chain, const std::string& general_w
     return "its joints give only " + std::to_string(rank) + " independent end-effector motions (the Jacobian's rank at "
            "every configuration tried; e.g. coaxial or redundant axes), so a pose has no isolated solutions";
   if (n != 6) return "inverse kinematics here is for 6-joint chains; this one has " + std::to_string(n);
-  if (!general_why.empty() && general_why.find("two prismatic") != std::string::npos)
+  if (!general_why.empty() && general_why.find("two or more prismatic") != std::string::npos)
     return "it has more than one prismatic joint (" + types_of(chain, 0, 6) + ") and no closed-form family (axes "
            "4, 5, 6 meeting, or axes 2, 3, 4 parallel); the general elimination takes at most one";
   return general_why;
@@ -547,11 +547,18 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
   if (class_.family == Family::None) {
     std::string why;
     if (chain.dof() == 6) {
-      try {
-        general_ = std::make_shared<const General6R>(chain);
-      } catch (const std::invalid_argument& e) {
-        why = e.what();
-      }
+      // a chain with a prismatic joint has a single grouping with it as the root, nearly degenerate
+      // near a family: within kNearSlideTol of one, that family's closed form on the chain itself
+      // (below) does better (measured on the Stanford arm calibrated by 1e-8 … 1e-4 against 1e-3 …
+      // 1e-1, where the elimination does)
+      const bool slide = std::find(chain.joint_types().begin(), chain.joint_types().end(), JointType::Prismatic) !=
+                         chain.joint_types().end();
+      const bool near_slide = slide && tol < kNearSlideTol && classify(chain, kNearSlideTol).family != Family::None;
+      if (!near_slide) try {
+          general_ = std::make_shared<const General6R>(chain);
+        } catch (const std::invalid_argument& e) {
+          why = e.what();
+        }
       // Should every grouping of the elimination be degenerate while a family holds nearly (to
       // kNearFamilyTol), that family's closed form on this very chain, every branch
       // Newton-polished on its fk, is the solver.
@@ -1227,7 +1234,7 @@ bool ClosedFormIK::inside_limits(const double* q, std::uint8_t flags) const {
   return false;
 }
 
-void ClosedFormIK::position_within_limits(const Mat4& T, int i, int nraw, const double* q_free, Raw* raw) const {
+void ClosedFormIK::position_within_limits(const Mat4& T, int i, const double* q_free, Raw* raw) const {
   // The wrist centre on joint 1's axis: q1 is free (the other joints follow it), and the solver
   // took q_ref's (else 0). The branch is re-solved on a 5° grid of q1 and the feasible arcs' ends
   // bisected; where the row has a joint outside the limits (or, without q_ref, joint 1 is limited)
@@ -1236,12 +1243,26 @@ void ClosedFormIK::position_within_limits(const Mat4& T, int i, int nraw, const 
   if (ax_[0].type != JointType::Revolute) return;
   double ref[6] = {0, 0, 0, 0, 0, 0};
   if (q_free) std::copy(q_free, q_free + 6, ref);
+  // the branch at another q1: the position-singular row nearest raw[i] in joints 2 and 3 (which
+  // place the wrist centre, fixed along the self-motion), then in joint 5 (the wrist flip); the
+  // count of rows may differ (at a singular θ5 the two flips are one row)
+  auto gap = [&](const Raw& a, int j) {
+    const double d = std::abs(a.q[j] - raw[i].q[j]);
+    return ax_[j].type == JointType::Revolute ? std::abs(wrap_pi(d)) : d / scale_;
+  };
   auto row_at = [&](double q1, Raw* r) {
     ref[0] = q1;
     Raw tmp[2 * kMaxBranches];
     const int k = (class_.family == Family::SphericalWrist) ? solve_spherical(T, ref, tmp) : solve_parallel(T, ref, tmp);
-    if (k != nraw || !(tmp[i].flags & kPositionSingular)) return false;
-    *r = tmp[i];
+    int pick = -1;
+    double best = HUGE_VAL;
+    for (int m = 0; m < k; ++m) {
+      if (!(tmp[m].flags & kPositionSingular)) continue;
+      const double d = 1e3 * (gap(tmp[m], 1) + gap(tmp[m], 2)) + gap(tmp[m], 4);
+      if (d < best) best = d, pick = m;
+    }
+    if (pick < 0) return false;
+    *r = tmp[pick];
     return inside_limits(r->q, r->flags);
   };
   Raw r;
@@ -1260,7 +1281,10 @@ void ClosedFormIK::position_within_limits(const Mat4& T, int i, int nraw, const 
     raw[i].free1[0] = -HUGE_VAL, raw[i].free1[1] = HUGE_VAL;
     return;
   }
-  if (feasible == 0) return;  // no q1 puts every joint inside: the row is dropped by the copies
+  if (feasible == 0) {  // none on the grid: q1 as chosen if inside (limits narrower than 5°), else dropped
+    if (keep) raw[i].free1[0] = raw[i].free1[1] = 0.0;
+    return;
+  }
   auto edge = [&](double good, double bad) {  // bisection on feasibility
     for (int it = 0; it < 14; ++it) {
       const double mid = 0.5 * (good + bad);
@@ -1345,7 +1369,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     nraw = (class_.family == Family::SphericalWrist) ? solve_spherical(T, q_free, raw) : solve_parallel(T, q_free, raw);
     if (opt.limits)
       for (int i = 0; i < nraw; ++i)
-        if (raw[i].flags & kPositionSingular) position_within_limits(T, i, nraw, q_free, raw);
+        if (raw[i].flags & kPositionSingular) position_within_limits(T, i, q_free, raw);
   }
   const int n = 6;
   int count = 0;

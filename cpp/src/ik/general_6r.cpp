@@ -99,7 +99,7 @@ int require_6r(const Chain& chain) {
     if (chain.joint_types()[i] != JointType::Revolute) {
       if (prismatic >= 0)
         throw std::invalid_argument("General6R: every joint but one must be revolute (6R, or 5R and 1P); this "
-                                    "chain has two prismatic joints");
+                                    "chain has two or more prismatic joints");
       prismatic = i;
     }
   return prismatic;
@@ -157,8 +157,8 @@ General6R::General6R(const Chain& chain, General6RMethod method)
         prismatic_ < 0 ? "General6R: the elimination is degenerate for every grouping of the joints (it failed its "
                          "self-check with each joint eliminated in turn): the chain is not a regular 6R (e.g. coaxial "
                          "or degenerate axes)"
-                       : "General6R: no grouping of the joints has the prismatic joint as its root (θ3: joint 3, or "
-                         "joint 4 from the tool) and passes the self-check");
+                       : "General6R: the grouping of the joints that has the prismatic joint as its root θ3 fails "
+                         "its self-check");
   // (2) the candidates on a survey of kSurvey poses (q of a Weyl sequence, spread over the torus):
   // the one that misses the fewest generating q, then the one whose determinant resolves the most
   // poses (a pose redone by the eigenvalues costs ~3 solves; clusters of close roots, as near
@@ -181,6 +181,11 @@ General6R::General6R(const Chain& chain, General6RMethod method)
     const auto key = [](const Probe& x) { return std::make_tuple(x.missed, x.redone, x.raw_error); };
     if (p.poses == 3 + kSurvey && (best < 0 || key(p) < key(quality[best]))) best = i;
   }
+  // with a prismatic joint only one grouping can serve (it is the root); one that misses more than
+  // 2 of its survey's poses is nearly degenerate (a few misses alone may be poses at a fold)
+  if (prismatic_ >= 0 && quality[best].missed > 2)
+    throw std::invalid_argument("General6R: the grouping with the prismatic joint as its root misses poses of its "
+                                "survey (nearly degenerate, as near a closed-form family)");
   fit(variant_at(best));
   // (3) the determinant, unless it could not resolve three in four of the poses (then trying it first
   // costs more than it saves: measured 86 against 58 µs per pose on a PUMA 560 calibrated by 1e-6)
@@ -658,8 +663,10 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
       try {
         nth = prismatic_ >= 0 ? displacement_roots(C, th) : eigenvalue_roots(C, th);
       } catch (const std::runtime_error&) {
-        if (nth_det < 0) throw;
-        nth = nth_det;  // the fallback's iteration failed: the determinant's roots after all
+        // the iteration did not converge (QZ, rarely: nearly degenerate pencils): the
+        // determinant's roots if there are any, else no solution for this pose
+        if (nth_det < 0) return 0;
+        nth = nth_det;
         std::copy(th_det, th_det + nth, th), std::copy(dbl_det, dbl_det + nth, dbl);
       }
     }

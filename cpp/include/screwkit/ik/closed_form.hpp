@@ -68,6 +68,9 @@ class ClosedFormIK {
   /// wrist axes missing each other by 1e-4 of the reach), should General6R refuse it, is solved by
   /// that family's closed form on the chain itself, every branch Newton-polished on fk (20 steps).
   static constexpr double kNearFamilyTol = 1e-2;
+  /// A chain with a prismatic joint and no family within 1e-9 but one within this: that family's
+  /// closed form on the chain (Newton-polished) rather than the elimination.
+  static constexpr double kNearSlideTol = 5e-4;
 
   /// A 6R chain with no closed-form family (special axes, a calibrated arm near a family, or a
   /// general geometry) is solved by the general 6R elimination (General6R, with the best
@@ -104,6 +107,9 @@ class ClosedFormIK {
   int max_solutions(bool limits = true, bool all_copies = true) const noexcept;
   /// Number of 2π copies of joint j's angle that its limits hold at most (1 for prismatic joints).
   int copies(int j) const noexcept;
+  /// What solves this chain: "closed form" (its family's), "elimination" (General6R) or "near
+  /// family" (the closed form of a family the chain is within kNearFamilyTol of, Newton-polished).
+  const char* route() const noexcept { return general_ ? "elimination" : near_ ? "near family" : "closed form"; }
   /// Whether joint j's value q is inside its limits: some 2π copy of a revolute angle, a prismatic
   /// displacement itself (both to 1e-12, relative to the arm's size for a displacement).
   bool joint_inside(int j, double q) const noexcept;
@@ -136,7 +142,7 @@ class ClosedFormIK {
   bool inside_limits(const double* q, std::uint8_t flags) const;
   // a position-singular raw row i (q1 free) re-solved with q1 moved to put every joint inside the
   // limits (nearest q_ref's, else the middle of the widest feasible arc); its arc in free1
-  void position_within_limits(const Mat4& T, int i, int nraw, const double* q_free, Raw* raw) const;
+  void position_within_limits(const Mat4& T, int i, const double* q_free, Raw* raw) const;
 
   Chain chain_;
   Classification class_;

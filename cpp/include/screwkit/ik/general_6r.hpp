@@ -73,15 +73,17 @@ class General6R {
   /// fewest, then redoes the fewest by the eigenvalues (the fastest), then the most accurate. Auto
   /// becomes Eigenvalues if the determinant could not resolve three in four of the poses, else
   /// Determinant. Throws std::invalid_argument unless the chain has 6 joints, at most one of them
-  /// prismatic (then only the groupings with it as θ3, and not with Determinant), and some grouping
-  /// passes (e.g. not for coaxial or degenerate chains).
+  /// prismatic (then only the grouping with it as θ3, not with Determinant, and that grouping must
+  /// miss at most 2 of its survey's poses), and some grouping passes (e.g. not for coaxial or
+  /// degenerate chains).
   explicit General6R(const Chain& chain, General6RMethod method = General6RMethod::Auto);
   /// This grouping only (Auto: Determinant); throws std::invalid_argument if it fails the self-check.
   General6R(const Chain& chain, const General6RVariant& variant,
             General6RMethod method = General6RMethod::Auto);
 
   /// All real solutions for T (angles in (−π, π], a displacement as is; limits not applied), at most 16, distinct to
-  /// 1e-7; writes min(k, capacity) rows of 6 to out and returns k.
+  /// 1e-7; writes min(k, capacity) rows of 6 to out and returns k. Never throws: should the eigenvalue
+  /// iteration not converge where it alone decides, the pose gets no rows.
   int solve(const Mat4& T, double* out, int capacity) const;
 
   const Chain& chain() const noexcept { return chain_; }
