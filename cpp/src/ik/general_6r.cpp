@@ -135,10 +135,7 @@ void joint_frames(const Chain& chain, Mat4* F) {
 
 General6R::General6R(const Chain& chain, General6RMethod method)
     : chain_(chain), prismatic_(require_6r(chain)), method_(method) {
-  if (prismatic_ >= 0 && method_ == General6RMethod::Determinant)
-    throw std::invalid_argument("General6R: with a prismatic joint the method is the eigenvalues (det M(d) is "
-                                "a polynomial in the joint's displacement, not a trigonometric one)");
-  if (prismatic_ >= 0) method_ = General6RMethod::Eigenvalues;
+  eigenvalues_for_a_prismatic_root();
   // (1) the self-check on every grouping (with a prismatic joint: those that make it θ3, the root);
   // the candidates are the regular ones, of those without a shared θ3 if any, and of those the
   // accurate ones if any
@@ -203,14 +200,20 @@ General6R::General6R(const Chain& chain, const General6RVariant& variant, Genera
     variant.roles(roles);
     if (roles[2] != prismatic_)
       throw std::invalid_argument("General6R: the prismatic joint must be the grouping's root θ3");
-    if (method_ == General6RMethod::Determinant)
-      throw std::invalid_argument("General6R: with a prismatic joint the method is the eigenvalues");
-    method_ = General6RMethod::Eigenvalues;
   }
+  eigenvalues_for_a_prismatic_root();
   if (!setup(variant).regular)
     throw std::invalid_argument("General6R: the elimination is degenerate for this grouping of the joints (it "
                                 "failed its self-check)");
   if (method_ == General6RMethod::Auto) method_ = General6RMethod::Determinant;
+}
+
+void General6R::eigenvalues_for_a_prismatic_root() {
+  if (prismatic_ < 0) return;
+  if (method_ == General6RMethod::Determinant)
+    throw std::invalid_argument("General6R: with a prismatic joint the method is the eigenvalues (det M(d) is "
+                                "a polynomial in the joint's displacement, not a trigonometric one)");
+  method_ = General6RMethod::Eigenvalues;
 }
 
 bool General6R::Probe::accurate() const noexcept {
@@ -296,6 +299,10 @@ General6R::Probe General6R::setup(const General6RVariant& variant) {
   return quality;
 }
 
+double General6R::gap(int j, double a, double b) const noexcept {
+  return j == prismatic_ ? std::abs(a - b) / scale_ : std::abs(std::remainder(a - b, kTwoPi));
+}
+
 bool General6R::probe(const double* q_in, Probe& quality) const {
   // angles in (−π, π]; a prismatic joint's displacement: that times a third of the reach
   double q[6];
@@ -312,9 +319,7 @@ bool General6R::probe(const double* q_in, Probe& quality) const {
   bool found = false;
   for (int s = 0; s < k && !found; ++s) {
     double d = 0.0;
-    for (int j = 0; j < 6; ++j)
-      d = std::max(d, j == prismatic_ ? std::abs(sols[6 * s + j] - q[j]) / scale_
-                                      : std::abs(std::remainder(sols[6 * s + j] - q[j], kTwoPi)));
+    for (int j = 0; j < 6; ++j) d = std::max(d, gap(j, sols[6 * s + j], q[j]));
     found = d <= 1e-6;
   }
   if (!found) ++quality.missed;
@@ -322,9 +327,7 @@ bool General6R::probe(const double* q_in, Probe& quality) const {
   // that keep joint 5): its roots are all double, where the null vectors are the least reliable
   for (int s = 0; s < k; ++s)
     for (int t = s + 1; t < k; ++t)
-      if (role_[2] == prismatic_ ? std::abs(sols[6 * s + role_[2]] - sols[6 * t + role_[2]]) <= 1e-8 * scale_
-                                 : std::abs(std::remainder(sols[6 * s + role_[2]] - sols[6 * t + role_[2]], kTwoPi)) <= 1e-8)
-        quality.shared = true;
+      if (gap(role_[2], sols[6 * s + role_[2]], sols[6 * t + role_[2]]) <= 1e-8) quality.shared = true;
   return found;
 }
 
@@ -536,6 +539,19 @@ int companion_real_eigenvalues(const Mat12* M, const Eigen::PartialPivLU<Mat12>&
   return n;
 }
 
+/// The real eigenvalues (as in companion_real_eigenvalues) of M0 + x M1 + x² M2 by the QZ pencil,
+/// at most 24; `infinite` gets whether it has infinite ones.
+int qz_real_eigenvalues(const Mat12* M, double* x, bool* infinite) {
+  const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen({M[0], M[1], M[2]});
+  int n = 0;
+  for (int k = 0; k < eig.values.size() && n < 24; ++k) {
+    const std::complex<double> v = eig.values[k];
+    if (std::abs(v.imag()) <= 1e-6 * (1.0 + std::abs(v))) x[n++] = v.real();
+  }
+  *infinite = eig.infinite > 0;
+  return n;
+}
+
 /// θ3' with det M(θ3') = 0 from the eigenvalues: M(x3) (1 + x3²) = M0 + x3 M1 + x3² M2 in the
 /// half-angle tangent x3 = tan(θ3'/2); the eigenvalues of the 24 × 24 companion matrix of M2⁻¹ M(x)
 /// (fixed size, no allocation), or with M2 ill-conditioned (a solution near θ3' = π) of the QZ
@@ -549,12 +565,11 @@ int eigenvalue_roots(const Coeffs* C, double* th) {
     const int n = companion_real_eigenvalues(M, lu2, x);
     for (int k = 0; k < n; ++k) th[nth++] = 2.0 * std::atan(x[k]);
   } else {
-    const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen({M[0], M[1], M[2]});
-    for (int k = 0; k < eig.values.size() && nth < 24; ++k) {
-      const std::complex<double> x = eig.values[k];
-      if (std::abs(x.imag()) <= 1e-6 * (1.0 + std::abs(x))) th[nth++] = 2.0 * std::atan(x.real());
-    }
-    if (eig.infinite > 0 && nth < 24) th[nth++] = M_PI;
+    double x[24];
+    bool infinite;
+    const int n = qz_real_eigenvalues(M, x, &infinite);
+    for (int k = 0; k < n; ++k) th[nth++] = 2.0 * std::atan(x[k]);
+    if (infinite && nth < 24) th[nth++] = M_PI;
   }
   return nth;
 }
@@ -578,13 +593,9 @@ int displacement_roots(const Coeffs* C, double* th) {
     return nth;
   }
   // M(σ) singular at all three (det M(d) ≡ 0 within rounding: e.g. a pose far out of reach)
-  const poly::MatrixPolynomialEigen eig = poly::matrix_polynomial_eigen({A, B, Q});
-  int nth = 0;
-  for (int k = 0; k < eig.values.size() && nth < 24; ++k) {
-    const std::complex<double> d = eig.values[k];
-    if (std::abs(d.imag()) <= 1e-6 * (1.0 + std::abs(d))) th[nth++] = d.real();
-  }
-  return nth;
+  const Mat12 M[3] = {A, B, Q};
+  bool infinite;  // (d infinite: no solution)
+  return qz_real_eigenvalues(M, th, &infinite);
 }
 
 }  // namespace
@@ -787,10 +798,7 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
     bool dup = false;
     for (int s = 0; s < count && !dup; ++s) {
       double dist = 0.0;
-      for (int j = 0; j < 6; ++j) {
-        const double dj = std::abs(q[j] - found[s][j]);
-        dist = std::max(dist, j == prismatic_ ? dj / scale_ : std::min(dj, kTwoPi - dj));
-      }
+      for (int j = 0; j < 6; ++j) dist = std::max(dist, gap(j, q[j], found[s][j]));
       dup = dist <= 1e-7;
     }
     if (dup || count == 16) continue;

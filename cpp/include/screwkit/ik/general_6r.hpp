@@ -107,6 +107,10 @@ class General6R {
   Probe setup(const General6RVariant& variant);
   // solves fk(q), adds to quality; whether q is among the solutions
   bool probe(const double* q, Probe& quality) const;
+  // |a − b| of joint j's values: mod 2π, a prismatic joint's in units of the reach
+  double gap(int j, double a, double b) const noexcept;
+  // with a prismatic joint: Eigenvalues (Determinant refused)
+  void eigenvalues_for_a_prismatic_root();
   int solve_impl(const Mat4& T, double* out, int capacity, Probe* probe) const;
 
   Chain chain_;
