@@ -246,32 +246,55 @@ def test_prismatic_root_arms():
 
 
 def test_calibrated_stanford_arm():
-    """The Stanford arm (RRPRRR) with DH perturbed by N(0, size^2), 2 000 poses per size: within
-    5e-4 of its family the family's closed form on the chain itself (Newton-polished), beyond that
-    the elimination with d3 as the root. The generating q is missed in under 1.5% of the poses (at
-    most 2 per 2 000 at 1e-2 and 1e-1), and only near singular configurations (sigma_min of J_s,
-    lengths in units of the reach, below 3e-2: the fold theta2 near 0 or pi, where the wrist centre
-    meets the cylinder of radius d2 about axis 1 that bounds the reach from inside, or theta5 near
-    0)."""
+    """The Stanford arm (RRPRRR) with DH perturbed by N(0, size^2), 2 000 poses per size: 100% of the
+    generating q found. Within 5e-4 of its family the family's closed form on the chain itself
+    (Newton-polished, with more starts at its folds and at a nearly singular wrist), within 1e-2
+    that and the elimination with d3 as the root together, beyond it the elimination alone."""
     t = robots.dh_table("stanford_arm")
     rng = np.random.default_rng(4242)
     for size in CALIBRATION_SIZES:
         p = lambda x: x + size * rng.normal(size=6)  # noqa: E731
         chain = sk.Chain.from_dh(p(t.a), p(t.alpha), p(t.d), p(t.theta_offset), t.joint_types)
-        reach = _reach(chain)
+        route = ik.Solver(chain).route
+        assert route == ("near family" if size <= 1e-4 else "elimination" if size >= 1e-1 else route), (size, route)
         Q = rng.uniform(-np.pi, np.pi, (2000, 6))
         Q[:, 2] = rng.uniform(0.3, 0.8, 2000)
         sols, index = ik.solve_batch(chain, chain.fk_batch(Q), limits=False)
-        missed = []
         for i, q in enumerate(Q):
             S = sols[index == i]
-            if not (len(S) and _wrapped(S - q).max(axis=1).min() <= 1e-6):
-                missed.append(q)
-        assert len(missed) <= (2 if size >= 1e-2 else 30), (size, len(missed))
-        for q in missed:
-            J = chain.jacobian_space(q)
-            J[3:, [0, 1, 3, 4, 5]] /= reach  # (d3 in units of the reach: its column stays)
-            assert np.linalg.svd(J)[1][-1] < 3e-2, (size, q)
+            assert len(S) and _wrapped(S - q).max(axis=1).min() <= 1e-6, (size, route, q)
+
+
+def test_near_family_folds_and_singular_wrists():
+    """A Stanford arm calibrated by 1e-5 ... 1e-3: poses at the fold theta2 near 0 or pi (the wrist
+    centre near the cylinder of radius d2 about axis 1: solutions in close pairs, or none, where the
+    family's closed form has a double root) get the homotopy oracle's count; poses with theta5 near
+    0 or pi (theta4 moved far from the family's) their generating q. (The oracle's paths are not
+    trusted at a nearly singular wrist: there it finds fewer than the verified rows. Both at once
+    is not covered: there solutions are still missed.)"""
+    import homotopy_oracle as oracle
+
+    t = robots.dh_table("stanford_arm")
+    rng = np.random.default_rng(515)
+    for size in (1e-5, 1e-4, 1e-3):
+        for _ in range(2):
+            p = lambda x: x + size * rng.normal(size=6)  # noqa: E731
+            chain = sk.Chain.from_dh(p(t.a), p(t.alpha), p(t.d), p(t.theta_offset), t.joint_types)
+            reach = _reach(chain)
+            for k in range(10):
+                q = rng.uniform(-np.pi, np.pi, 6)
+                q[2] = rng.uniform(0.3, 0.8)
+                q[[1, 4]] = rng.choice([-1, 1], 2) * rng.uniform(0.3, np.pi - 0.3, 2)  # (not both at once)
+                fold = k < 5
+                if fold:
+                    q[1] = rng.choice([0.0, np.pi]) + rng.uniform(-3, 3) * size ** 0.5 * (k != 0)
+                else:
+                    q[4] = rng.choice([0.0, np.pi]) + rng.uniform(-3, 3) * size * (k != 5)
+                T = chain.fk(q)
+                S = ik.solve(chain, T, limits=False)
+                _check_pose(chain, q, S, reach)
+                if fold:
+                    assert len(S) == oracle.count_for_grouping(chain, T, [0, 1, 2, 3, 4, 5], np.random.default_rng(k)), q
 
 
 def test_issue_calibrated_puma_case():

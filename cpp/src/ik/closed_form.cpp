@@ -550,7 +550,8 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
       // a chain with a prismatic joint has a single grouping with it as the root, nearly degenerate
       // near a family: within kNearSlideTol of one, that family's closed form on the chain itself
       // (below) does better (measured on the Stanford arm calibrated by 1e-8 … 1e-4 against 1e-3 …
-      // 1e-1, where the elimination does)
+      // 1e-1, where the elimination does); within kNearSlideBand both (the elimination's roots
+      // cluster at the folds, θ2 near 0 or π on the Stanford arm, and it misses ~1 pose in 1 000)
       const bool slide = std::find(chain.joint_types().begin(), chain.joint_types().end(), JointType::Prismatic) !=
                          chain.joint_types().end();
       const bool near_slide = slide && tol < kNearSlideTol && classify(chain, kNearSlideTol).family != Family::None;
@@ -561,10 +562,11 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
         }
       // Should every grouping of the elimination be degenerate while a family holds nearly (to
       // kNearFamilyTol), that family's closed form on this very chain, every branch
-      // Newton-polished on its fk, is the solver.
-      if (!general_ && tol < kNearFamilyTol && classify(chain, kNearFamilyTol).family != Family::None) {
+      // Newton-polished on its fk, is the solver; with a prismatic joint, beside the elimination
+      const double near_tol = slide ? kNearSlideBand : kNearFamilyTol;
+      if ((!general_ || slide) && tol < near_tol && classify(chain, near_tol).family != Family::None) {
         try {
-          near_ = std::make_shared<const ClosedFormIK>(chain, kNearFamilyTol);
+          near_ = std::make_shared<const ClosedFormIK>(chain, near_tol);
         } catch (const std::invalid_argument&) {
         }
       }
@@ -644,7 +646,7 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
     }
     oblique_wrist_ = class_.name.rfind("oblique", 0) == 0;
     defect_ = oblique_wrist_ ? dist : std::max({dist, std::abs(ax_[3].a.dot(ax_[4].a)), std::abs(ax_[4].a.dot(ax_[5].a))});
-    reach_tol_ = std::max(1e-9, 10.0 * defect_);
+    reach_tol_ = std::max(1e-9, 100.0 * defect_);
     // wrist frame W: z = a4, y = a5, and a6 = Ry(β) z (orthogonal wrist)
     const Vec3 z = ax_[3].a, y = (ax_[4].a - ax_[4].a.dot(z) * z).normalized(), x = y.cross(z);
     Mat3 W;
@@ -1087,6 +1089,36 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
   return nraw;
 }
 
+int ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity) const {
+  const int n0 = nraw;
+  // a double root of the family's closed form (a fold: the pose on the boundary of a branch's
+  // reach, residual ≥ 1) stands for two solutions of the chain, or none, within ~√defect of it;
+  // Newton from the fold point itself meets a nearly singular J
+  for (int i = 0; i < n0 && nraw + 2 <= capacity; ++i)
+    if (raw[i].residual >= 1.0 && !(raw[i].flags & (kWristSingular | kPositionSingular))) {
+      double s[12];
+      const int k = detail::fold_starts(chain_, T, raw[i].q, scale_, s);
+      for (int j = 0; j < k; ++j, ++nraw) raw[nraw] = raw[i], std::copy(s + 6 * j, s + 6 * j + 6, raw[nraw].q);
+    }
+  // a nearly singular wrist (axes 4 and 6 within 20 defect, at most 0.02, of parallel): only θ4 ± θ6 is well
+  // determined by the family's wrist, θ4 itself moved by up to ~defect / sin θ5 on the chain:
+  // starts with θ4 turned by kπ/4 (and θ6 back, keeping the sum or difference), the other joints
+  // first fitted with θ4 held (a regular least-squares problem there)
+  for (int i = 0, n1 = nraw; i < n1 && nraw + 7 <= capacity && class_.family == Family::SphericalWrist; ++i) {
+    const Jacobian J = chain_.jacobian_space(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(raw[i].q));
+    const Vec3 a4 = J.col(3).head<3>(), a6 = J.col(5).head<3>();
+    if (a4.cross(a6).norm() > std::min(20.0 * defect_, 0.02)) continue;
+    const double sign = a4.dot(a6) > 0.0 ? 1.0 : -1.0;
+    for (int k = 1; k < 8; ++k, ++nraw) {
+      raw[nraw] = raw[i];
+      raw[nraw].q[3] += k * M_PI / 4.0, raw[nraw].q[5] -= sign * k * M_PI / 4.0;
+      raw[nraw].flags &= ~kWristSingular, raw[nraw].residual = 1.0;
+      detail::refine_on_fk(chain_, T, raw[nraw].q, 3, scale_, 4, 1.0);
+    }
+  }
+  return nraw - n0;
+}
+
 bool ClosedFormIK::verify_and_refine(const Mat4& T, double* q, int fixed) const {
   // a family that holds only approximately (a tolerance beyond 1e-6) leaves candidates further off
   return defect_ > 1e-6 ? detail::refine_on_fk(chain_, T, q, fixed, scale_, 20, 0.3)
@@ -1339,8 +1371,10 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     for (int r = 0; r < std::min(k, capacity); ++r) std::reverse(out + 6 * r, out + 6 * r + 6);
     return k;
   }
-  Raw raw[2 * kMaxBranches];  // the three-parallel quartic may add near-duplicates near its singularity
-  int nraw = 0, first_near = 2 * kMaxBranches;  // raw[first_near …] from the near family's closed form
+  // the three-parallel quartic may add near-duplicates near its singularity, a near family starts (near_family_starts)
+  constexpr int kRaw = 4 * kMaxBranches;
+  Raw raw[kRaw];
+  int nraw = 0, first_near = kRaw;  // raw[first_near …] from the near family's closed form
   if (general_ || near_) {  // verified already (Newton-polished on fk to 1e-10)
     double q[6 * kMaxBranches];
     if (general_) {
@@ -1349,15 +1383,16 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
         std::copy(q + 6 * i, q + 6 * i + 6, raw[i].q);
         raw[i].flags = 0, raw[i].residual = 0.0;
       }
-    } else {
-      first_near = 0;
+    }
+    if (near_) {
+      first_near = nraw;
       SolveOptions o;
       o.limits = false, o.q_ref = opt.q_ref;
       std::uint8_t f[kMaxBranches];
-      nraw = std::min(near_->solve(T, q, kMaxBranches, o, f), kMaxBranches);
-      for (int i = 0; i < nraw; ++i) {
-        std::copy(q + 6 * i, q + 6 * i + 6, raw[i].q);
-        raw[i].flags = f[i], raw[i].residual = 0.0;  // polished already
+      const int k = std::min(near_->solve(T, q, kMaxBranches, o, f), kMaxBranches);
+      for (int i = 0; i < k; ++i, ++nraw) {
+        std::copy(q + 6 * i, q + 6 * i + 6, raw[nraw].q);
+        raw[nraw].flags = f[i], raw[nraw].residual = 0.0;  // polished already
       }
     }
   } else {
@@ -1370,6 +1405,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     if (opt.limits)
       for (int i = 0; i < nraw; ++i)
         if (raw[i].flags & kPositionSingular) position_within_limits(T, i, q_free, raw);
+    if (defect_ > 1e-10) near_family_starts(T, raw, nraw, kRaw);
   }
   const int n = 6;
   int count = 0;

@@ -1,11 +1,13 @@
 #include "newton.hpp"
 
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
 #include "../lie/small_angle.hpp"
 #include "screwkit/lie/so3.hpp"
+#include "screwkit/poly/roots.hpp"
 
 namespace screwkit::detail {
 
@@ -103,6 +105,41 @@ bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, doubl
   }
   qv = best;
   return best_err <= 1e-10;
+}
+
+int fold_starts(const Chain& chain, const Mat4& T, const double* q0, double scale, double* starts) {
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  Vec6 unit;  // a joint's unit: 1 rad, or the reach for a prismatic joint
+  for (int j = 0; j < 6; ++j) unit[j] = chain.joint_types()[j] == JointType::Revolute ? 1.0 : scale;
+  // the twist error of fk(q) (as refine_on_fk's), its translation in units of the reach
+  auto error = [&](const Vec6& q, Jacobian* J) {
+    Mat4 F;
+    if (J) *J = chain.jacobian_space(q, F);
+    else F = chain.fk(q);
+    const Vec3 p = F.topRightCorner<3, 1>();
+    const Vec3 dw = lie::vee3(T.topLeftCorner<3, 3>() * F.topLeftCorner<3, 3>().transpose());
+    Vec6 V;
+    V << dw, (Vec3(T.topRightCorner<3, 1>()) - p - dw.cross(p)) / scale;
+    return V;
+  };
+  Vec6 q = Eigen::Map<const Vec6>(q0);
+  Jacobian J;
+  const Vec6 e0 = error(q, &J);
+  J.bottomRows<3>() /= scale;
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(J * unit.asDiagonal(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Vec6 dx = Vec6::Zero();
+  for (int k = 0; k < 5; ++k) dx += (svd.matrixU().col(k).dot(e0) / svd.singularValues()[k]) * svd.matrixV().col(k);
+  q += unit.cwiseProduct(dx);
+  const Vec6 u = svd.matrixU().col(5), step = unit.cwiseProduct(svd.matrixV().col(5));
+  constexpr double h = 1e-3;
+  const double e1 = u.dot(error(q, nullptr)), ep = u.dot(error(q + h * step, nullptr)),
+               em = u.dot(error(q - h * step, nullptr));
+  const double g = (ep - em) / (2.0 * h), kappa = (ep + em - 2.0 * e1) / (h * h);
+  double t[2];
+  int n = poly::real_roots_quadratic(e1, g, 0.5 * kappa, t);
+  if (n == 0) t[0] = kappa != 0.0 ? -g / kappa : 0.0, n = 1;
+  for (int k = 0; k < n; ++k) Eigen::Map<Vec6>(starts + 6 * k) = q + t[k] * step;
+  return n;
 }
 
 }  // namespace screwkit::detail

@@ -24,4 +24,11 @@ struct NewtonStart {
 bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, double scale, int iterations,
                   double give_up, const NewtonStart* start = nullptr);
 
+/// The starts for the two solutions near a fold (J_s(q0) nearly singular, as at a double root of a
+/// nearby family's closed form): with J = U S Vᵀ (twist rows and prismatic columns in units of
+/// `scale`), q0 moved by the least-squares step in the 5 regular directions to q1, then along the
+/// null direction v6 to the real roots t of u6ᵀ e(q1 + t v6) ≈ e1 + g t + ½ κ t² (g, κ by central
+/// differences; no real root: the vertex). Writes 1 or 2 starts (6 each) and returns how many.
+int fold_starts(const Chain& chain, const Mat4& T, const double* q0, double scale, double* starts);
+
 }  // namespace screwkit::detail

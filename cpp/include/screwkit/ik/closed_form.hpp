@@ -69,8 +69,11 @@ class ClosedFormIK {
   /// that family's closed form on the chain itself, every branch Newton-polished on fk (20 steps).
   static constexpr double kNearFamilyTol = 1e-2;
   /// A chain with a prismatic joint and no family within 1e-9 but one within this: that family's
-  /// closed form on the chain (Newton-polished) rather than the elimination.
+  /// closed form on the chain (Newton-polished) rather than the elimination; with one within
+  /// kNearSlideBand only, both (each loses a few poses there: the elimination where roots cluster
+  /// at a fold, the closed form where the nearly singular wrist moves θ4 far).
   static constexpr double kNearSlideTol = 5e-4;
+  static constexpr double kNearSlideBand = 5e-2;
 
   /// A 6R chain with no closed-form family (special axes, a calibrated arm near a family, or a
   /// general geometry) is solved by the general 6R elimination (General6R, with the best
@@ -107,9 +110,12 @@ class ClosedFormIK {
   int max_solutions(bool limits = true, bool all_copies = true) const noexcept;
   /// Number of 2π copies of joint j's angle that its limits hold at most (1 for prismatic joints).
   int copies(int j) const noexcept;
-  /// What solves this chain: "closed form" (its family's), "elimination" (General6R) or "near
-  /// family" (the closed form of a family the chain is within kNearFamilyTol of, Newton-polished).
-  const char* route() const noexcept { return general_ ? "elimination" : near_ ? "near family" : "closed form"; }
+  /// What solves this chain: "closed form" (its family's), "elimination" (General6R), "near
+  /// family" (the closed form of a family the chain is within kNearFamilyTol of, Newton-polished)
+  /// or, for a prismatic chain near a family, "elimination and near family" (both, their rows merged).
+  const char* route() const noexcept {
+    return general_ ? (near_ ? "elimination and near family" : "elimination") : near_ ? "near family" : "closed form";
+  }
   /// Whether joint j's value q is inside its limits: some 2π copy of a revolute angle, a prismatic
   /// displacement itself (both to 1e-12, relative to the arm's size for a displacement).
   bool joint_inside(int j, double q) const noexcept;
@@ -128,6 +134,10 @@ class ClosedFormIK {
     double free1[2] = {NAN, NAN};  // position-singular with limits: the feasible range of q1 around q[0]
   };
   int solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) const;
+  // a family that holds only nearly (defect_ > 0): more starts for Newton on the chain where the
+  // family's closed form is a poor one (at folds, at a nearly singular wrist), appended to raw
+  // (nraw grows, at most to capacity); returns how many
+  int near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity) const;
   int solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) const;
   // orthogonal (Euler) wrist from the quaternions of Wᵀ R456 W Ry(β) of m ≤ 2 positioning branches
   // pos[0..m); oblique wrist by subproblems
