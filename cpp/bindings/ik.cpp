@@ -203,8 +203,10 @@ pose_index (K,)) computed in C++ threads with the GIL released.)doc")
       .def_property_readonly("classification", &ClosedFormIK::classification)
       .def_property_readonly("route", &ClosedFormIK::route,
                              "What solves the chain: 'closed form', 'elimination' (General6R), 'near family' (the "
-                             "closed form of a family within 1e-2, Newton-polished) or, for a chain with a prismatic "
-                             "joint near a family, 'elimination and near family' (both, their rows merged).")
+                             "closed form of a family within 1e-2, Newton-polished) or 'elimination and near family' (that "
+                             "closed form, and the elimination for poses near the family's singularities: a chain "
+                             "with a prismatic joint near a family, or a 6R near a spherical-wrist family whose "
+                             "elimination needs its eigenvalue method).")
       .def("max_solutions", &ClosedFormIK::max_solutions, arg("limits") = true, arg("all_copies") = true,
            "Upper bound of the number of solutions of one pose.")
       .def("solve", &solve_one, arg("T"), arg("q_ref") = py::none(), arg("limits") = true, arg("all_copies") = false,

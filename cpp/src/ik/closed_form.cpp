@@ -562,9 +562,14 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
         }
       // Should every grouping of the elimination be degenerate while a family holds nearly (to
       // kNearFamilyTol), that family's closed form on this very chain, every branch
-      // Newton-polished on its fk, is the solver; with a prismatic joint, beside the elimination
+      // Newton-polished on its fk, is the solver. With a prismatic joint, and for a 6R near a
+      // spherical-wrist family whose elimination needs the eigenvalues (as a PUMA calibrated by
+      // ≤ 1e-4: 57–59 µs per pose against ~20), it is tried first, the elimination where it is in
+      // doubt (near the family's singularities, see near_family_starts).
       const double near_tol = slide ? kNearSlideBand : kNearFamilyTol;
-      if ((!general_ || slide) && tol < near_tol && classify(chain, near_tol).family != Family::None) {
+      const bool eigen_only = general_ && general_->method() == General6RMethod::Eigenvalues &&
+                              classify(chain, near_tol).family == Family::SphericalWrist;
+      if ((!general_ || slide || eigen_only) && tol < near_tol && classify(chain, near_tol).family != Family::None) {
         try {
           near_ = std::make_shared<const ClosedFormIK>(chain, near_tol);
         } catch (const std::invalid_argument&) {
@@ -773,11 +778,14 @@ int ClosedFormIK::wrist(const Vec4* q, const Raw* pos, int m, const double* q_re
   return n;
 }
 
+Vec3 ClosedFormIK::wrist_centre_of(const Mat4& T) const {
+  // c = T M⁻¹ p0 (home_inv_ holds M⁻¹ with scaled translation)
+  return T.topLeftCorner<3, 3>() * (home_inv_.topLeftCorner<3, 3>() * wrist_centre_ + home_inv_.topRightCorner<3, 1>()) +
+         T.topRightCorner<3, 1>() / scale_;
+}
+
 int ClosedFormIK::solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) const {
-  // wrist centre target c = T M⁻¹ p0 (normalized units; home_inv_ holds M⁻¹ with scaled translation)
-  const Mat3 RG = T.topLeftCorner<3, 3>() * home_inv_.topLeftCorner<3, 3>();
-  const Vec3 pG = T.topLeftCorner<3, 3>() * home_inv_.topRightCorner<3, 1>() + T.topRightCorner<3, 1>() / scale_;
-  const Vec3 centre = RG * wrist_centre_ + pG;
+  const Vec3 centre = wrist_centre_of(T);
   const Axis& j1 = ax_[0];
   const Axis& j2 = ax_[1];
   const Axis& j3 = ax_[2];
@@ -1089,8 +1097,9 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
   return nraw;
 }
 
-int ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity) const {
+bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity) const {
   const int n0 = nraw;
+  bool doubt = false;
   // a double root of the family's closed form (a fold: the pose on the boundary of a branch's
   // reach, residual ≥ 1) stands for two solutions of the chain, or none, within ~√defect of it;
   // Newton from the fold point itself meets a nearly singular J
@@ -1099,15 +1108,31 @@ int ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int cap
       double s[12];
       const int k = detail::fold_starts(chain_, T, raw[i].q, scale_, s);
       for (int j = 0; j < k; ++j, ++nraw) raw[nraw] = raw[i], std::copy(s + 6 * j, s + 6 * j + 6, raw[nraw].q);
+      doubt = true;
     }
-  // a nearly singular wrist (axes 4 and 6 within 20 defect, at most 0.02, of parallel): only θ4 ± θ6 is well
-  // determined by the family's wrist, θ4 itself moved by up to ~defect / sin θ5 on the chain:
-  // starts with θ4 turned by kπ/4 (and θ6 back, keeping the sum or difference), the other joints
-  // first fitted with θ4 held (a regular least-squares problem there)
-  for (int i = 0, n1 = nraw; i < n1 && nraw + 7 <= capacity && class_.family == Family::SphericalWrist; ++i) {
+  if (class_.family != Family::SphericalWrist) return doubt;
+  // Near the family's singular sets the chain's solutions move by ~defect / σ_min from the
+  // family's, so Newton from these may miss some when σ_min is below ~√defect: the wrist
+  // (axes 4 and 6 nearly parallel) or the wrist centre's 3 × 3 Jacobian in joints 1–3 (its
+  // determinant over its largest squared column, lengths in units of the reach).
+  // A nearly singular wrist (axes 4 and 6 within 20 defect, at most 0.02, of parallel): only θ4 ±
+  // θ6 is well determined by the family's wrist, θ4 itself moved by up to ~defect / sin θ5 on the
+  // chain: starts with θ4 turned by kπ/4 (and θ6 back, keeping the sum or difference), the other
+  // joints first fitted with θ4 held (a regular least-squares problem there).
+  const double near_singular = std::sqrt(defect_);
+  const Vec3 c = scale_ * wrist_centre_of(T);
+  for (int i = 0, n1 = nraw; i < n1; ++i) {
     const Jacobian J = chain_.jacobian_space(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(raw[i].q));
     const Vec3 a4 = J.col(3).head<3>(), a6 = J.col(5).head<3>();
-    if (a4.cross(a6).norm() > std::min(20.0 * defect_, 0.02)) continue;
+    Mat3 Jc;
+    for (int j = 0; j < 3; ++j) {
+      const Vec3 w = J.col(j).head<3>();
+      Jc.col(j) = (Vec3(J.col(j).tail<3>()) + w.cross(c)) / (w.squaredNorm() > 0.0 ? scale_ : 1.0);
+    }
+    const double big = std::max({Jc.col(0).squaredNorm(), Jc.col(1).squaredNorm(), Jc.col(2).squaredNorm()});
+    const double wrist = a4.cross(a6).norm();
+    doubt = doubt || wrist < near_singular || std::abs(Jc.determinant()) < near_singular * big;
+    if (wrist > std::min(20.0 * defect_, 0.02) || nraw + 7 > capacity) continue;
     const double sign = a4.dot(a6) > 0.0 ? 1.0 : -1.0;
     for (int k = 1; k < 8; ++k, ++nraw) {
       raw[nraw] = raw[i];
@@ -1116,7 +1141,7 @@ int ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int cap
       detail::refine_on_fk(chain_, T, raw[nraw].q, 3, scale_, 4, 1.0);
     }
   }
-  return nraw - n0;
+  return doubt;
 }
 
 bool ClosedFormIK::verify_and_refine(const Mat4& T, double* q, int fixed) const {
@@ -1359,6 +1384,11 @@ void ClosedFormIK::position_within_limits(const Mat4& T, int i, const double* q_
 
 int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOptions& opt, std::uint8_t* flags,
                         double* free_interval) const {
+  return solve_impl(T, out, capacity, opt, flags, free_interval, nullptr);
+}
+
+int ClosedFormIK::solve_impl(const Mat4& T, double* out, int capacity, const SolveOptions& opt, std::uint8_t* flags,
+                             double* free_interval, bool* doubt) const {
   if (!T.allFinite()) return 0;
   if (reversed_) {
     double ref[6];
@@ -1367,7 +1397,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       std::reverse_copy(opt.q_ref, opt.q_ref + 6, ref);
       o.q_ref = ref;
     }
-    const int k = reversed_->solve(lie::inverse_se3(T), out, capacity, o, flags, free_interval);
+    const int k = reversed_->solve_impl(lie::inverse_se3(T), out, capacity, o, flags, free_interval, doubt);
     for (int r = 0; r < std::min(k, capacity); ++r) std::reverse(out + 6 * r, out + 6 * r + 6);
     return k;
   }
@@ -1376,24 +1406,31 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
   Raw raw[kRaw];
   int nraw = 0, first_near = kRaw;  // raw[first_near …] from the near family's closed form
   if (general_ || near_) {  // verified already (Newton-polished on fk to 1e-10)
-    double q[6 * kMaxBranches];
-    if (general_) {
+    // with both, the near family's closed form, and the elimination where that is in doubt (near
+    // the family's singularities, where the chain's solutions move far from the family's)
+    double qn[6 * kMaxBranches];
+    std::uint8_t fn[kMaxBranches];
+    bool near_doubt = true;
+    int kn = 0;
+    if (near_) {
+      SolveOptions o;
+      o.limits = false, o.q_ref = opt.q_ref;
+      near_doubt = false;
+      kn = std::min(near_->solve_impl(T, qn, kMaxBranches, o, fn, nullptr, &near_doubt), kMaxBranches);
+      near_doubt = near_doubt || kn == 0;  // (the pose beyond the family's reach, not the chain's?)
+    }
+    if (general_ && near_doubt) {
+      double q[6 * kMaxBranches];
       nraw = std::min(general_->solve(T, q, kMaxBranches), kMaxBranches);
       for (int i = 0; i < nraw; ++i) {
         std::copy(q + 6 * i, q + 6 * i + 6, raw[i].q);
         raw[i].flags = 0, raw[i].residual = 0.0;
       }
     }
-    if (near_) {
-      first_near = nraw;
-      SolveOptions o;
-      o.limits = false, o.q_ref = opt.q_ref;
-      std::uint8_t f[kMaxBranches];
-      const int k = std::min(near_->solve(T, q, kMaxBranches, o, f), kMaxBranches);
-      for (int i = 0; i < k; ++i, ++nraw) {
-        std::copy(q + 6 * i, q + 6 * i + 6, raw[nraw].q);
-        raw[nraw].flags = f[i], raw[nraw].residual = 0.0;  // polished already
-      }
+    first_near = nraw;
+    for (int i = 0; i < kn; ++i, ++nraw) {
+      std::copy(qn + 6 * i, qn + 6 * i + 6, raw[nraw].q);
+      raw[nraw].flags = fn[i], raw[nraw].residual = 0.0;  // polished already
     }
   } else {
     // free angles (singular poses) start from q_ref's, wrapped: an angle of 1e10 rad keeps no digits
@@ -1405,7 +1442,7 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
     if (opt.limits)
       for (int i = 0; i < nraw; ++i)
         if (raw[i].flags & kPositionSingular) position_within_limits(T, i, q_free, raw);
-    if (defect_ > 1e-10) near_family_starts(T, raw, nraw, kRaw);
+    if (defect_ > 1e-10 && near_family_starts(T, raw, nraw, kRaw) && doubt) *doubt = true;
   }
   const int n = 6;
   int count = 0;
@@ -1426,7 +1463,10 @@ int ClosedFormIK::solve(const Mat4& T, double* out, int capacity, const SolveOpt
       const bool held = (raw[i].flags & kWristSingular) && verify_and_refine(T, q, 3);
       if (!held) {
         std::copy(q0, q0 + n, q);
-        if (!verify_and_refine(T, q, -1)) continue;
+        if (!verify_and_refine(T, q, -1)) {
+          if (doubt && defect_ > 1e-10) *doubt = true;  // a near family's branch lost on the chain
+          continue;
+        }
       }
       for (int j = 0; j < n; ++j)
         if (ax_[j].type == JointType::Revolute) q[j] = wrap_pi(q[j]);

@@ -69,10 +69,13 @@ class ClosedFormIK {
   /// that family's closed form on the chain itself, every branch Newton-polished on fk (20 steps).
   static constexpr double kNearFamilyTol = 1e-2;
   /// A chain with a prismatic joint and no family within 1e-9 but one within this: that family's
-  /// closed form on the chain (Newton-polished) rather than the elimination; with one within
-  /// kNearSlideBand only, both (each loses a few poses there: the elimination where roots cluster
-  /// at a fold, the closed form where the nearly singular wrist moves θ4 far).
+  /// closed form on the chain (Newton-polished) rather than the elimination (nearly degenerate
+  /// there: its only grouping has the prismatic joint as the root).
   static constexpr double kNearSlideTol = 5e-4;
+  /// A chain with a prismatic joint and a family within this (not kNearSlideTol): that family's
+  /// closed form on the chain, and the elimination where that is in doubt (near the family's
+  /// singularities); each alone loses a few poses (the elimination where roots cluster at a fold,
+  /// the closed form where the chain's solutions move far from the family's).
   static constexpr double kNearSlideBand = 5e-2;
 
   /// A 6R chain with no closed-form family (special axes, a calibrated arm near a family, or a
@@ -112,7 +115,9 @@ class ClosedFormIK {
   int copies(int j) const noexcept;
   /// What solves this chain: "closed form" (its family's), "elimination" (General6R), "near
   /// family" (the closed form of a family the chain is within kNearFamilyTol of, Newton-polished)
-  /// or, for a prismatic chain near a family, "elimination and near family" (both, their rows merged).
+  /// or "elimination and near family" (the near family's closed form, and the elimination for the
+  /// poses where that is in doubt, their rows merged: a prismatic chain within kNearSlideBand of a
+  /// family, a 6R near a spherical-wrist family whose elimination needs its eigenvalue method).
   const char* route() const noexcept {
     return general_ ? (near_ ? "elimination and near family" : "elimination") : near_ ? "near family" : "closed form";
   }
@@ -136,8 +141,15 @@ class ClosedFormIK {
   int solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) const;
   // a family that holds only nearly (defect_ > 0): more starts for Newton on the chain where the
   // family's closed form is a poor one (at folds, at a nearly singular wrist), appended to raw
-  // (nraw grows, at most to capacity); returns how many
-  int near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity) const;
+  // (nraw grows, at most to capacity); returns whether the closed form is in doubt (a fold, or a
+  // candidate near the family's singular sets)
+  bool near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity) const;
+  // the wrist centre for the pose T (spherical wrist; normalized units)
+  Vec3 wrist_centre_of(const Mat4& T) const;
+  // solve; with `doubt`, sets it where a near family's closed form is in doubt (it needed more
+  // starts, or a branch was lost on the chain: near the family's singularities)
+  int solve_impl(const Mat4& T, double* out, int capacity, const SolveOptions& opt, std::uint8_t* flags,
+                 double* free_interval, bool* doubt) const;
   int solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) const;
   // orthogonal (Euler) wrist from the quaternions of Wᵀ R456 W Ry(β) of m ≤ 2 positioning branches
   // pos[0..m); oblique wrist by subproblems
