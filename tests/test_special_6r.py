@@ -608,8 +608,9 @@ def test_issue_singular_examples():
 
 from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
 
-PROPERTY_ARMS = [robots.get(n) for n in ("puma560", "ur5", "kuka_kr16", "abb_irb140", "general_6r")] + \
-    [arm(n) for n in ARMS]
+PROPERTY_ARMS = [robots.get(n) for n in ("puma560", "ur5", "kuka_kr16", "abb_irb140", "general_6r", "stanford_arm")] + \
+    [arm(n) for n in ARMS] + [_prismatic_arm(np.random.default_rng(7))] + \
+    [_calibrated(n, size, np.random.default_rng(11)) for n, size in (("puma560", 1e-5), ("stanford_arm", 1e-3))]
 
 
 @settings(max_examples=300, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])

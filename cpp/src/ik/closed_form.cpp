@@ -88,10 +88,12 @@ int solve_poly3(JointType t, const Poly3& e, Var* roots, double rel_tol) noexcep
     n = solve_sin_cos(e.c[2], e.c[1], -e.c[0], q, c, s, rel_tol);
   } else {
     // a prismatic joint: c0 + c1 u + c2 u² = 0; a discriminant below zero by no more than rel_tol of
-    // its terms (beyond reach by rounding, or by a near family's defect) is the double root
+    // its terms (beyond reach by rounding, or by a near family's defect; 4 c2² for u² ≈ 0, where
+    // the others vanish: u in units of the reach) is the double root
     const double disc = e.c[1] * e.c[1] - 4.0 * e.c[0] * e.c[2];
     n = poly::real_roots_quadratic(e.c[0], e.c[1], e.c[2], q);
-    if (n == 0 && e.c[2] != 0.0 && disc < 0.0 && -disc <= rel_tol * (e.c[1] * e.c[1] + 4.0 * std::abs(e.c[0] * e.c[2])))
+    if (n == 0 && e.c[2] != 0.0 && disc < 0.0 &&
+        -disc <= rel_tol * (e.c[1] * e.c[1] + 4.0 * std::abs(e.c[0] * e.c[2]) + 4.0 * e.c[2] * e.c[2]))
       q[0] = -e.c[1] / (2.0 * e.c[2]), n = 1;
   }
   const bool tangent = n == 1 && (rev || e.c[2] != 0.0);
@@ -1099,7 +1101,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
 
 bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity) const {
   const int n0 = nraw;
-  bool doubt = false;
+  bool doubt = defect_ > kNearFamilyTol;  // a family this far off (kNearSlideBand): the elimination always
   // a double root of the family's closed form (a fold: the pose on the boundary of a branch's
   // reach, residual ≥ 1) stands for two solutions of the chain, or none, within ~√defect of it;
   // Newton from the fold point itself meets a nearly singular J
@@ -1118,8 +1120,19 @@ bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int ca
   // A nearly singular wrist (axes 4 and 6 within 20 defect, at most 0.02, of parallel): only θ4 ±
   // θ6 is well determined by the family's wrist, θ4 itself moved by up to ~defect / sin θ5 on the
   // chain: starts with θ4 turned by kπ/4 (and θ6 back, keeping the sum or difference), the other
-  // joints first fitted with θ4 held (a regular least-squares problem there).
-  const double near_singular = std::sqrt(defect_);
+  // joints first fitted with θ4 held (a regular least-squares problem there). A nearly singular
+  // wrist centre (the same measure for the 3 × 3 Jacobian, e.g. the centre near axis 1 or 2: a
+  // free joint for the family): starts turned by kπ/4 along its null vector n, the joint with the
+  // largest share of n held for the fit.
+  const double near_singular = std::sqrt(defect_), start_below = std::min(20.0 * defect_, 0.02);
+  auto add_starts = [&](int i, const double* dq, int held) {
+    for (int k = 1; k < 8 && nraw < capacity; ++k, ++nraw) {
+      raw[nraw] = raw[i];
+      for (int j = 0; j < 6; ++j) raw[nraw].q[j] += k * M_PI / 4.0 * dq[j];
+      raw[nraw].flags &= ~(kWristSingular | kPositionSingular), raw[nraw].residual = 1.0;
+      detail::refine_on_fk(chain_, T, raw[nraw].q, held, scale_, 4, 1.0);
+    }
+  };
   const Vec3 c = scale_ * wrist_centre_of(T);
   for (int i = 0, n1 = nraw; i < n1; ++i) {
     const Jacobian J = chain_.jacobian_space(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(raw[i].q));
@@ -1130,15 +1143,27 @@ bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int ca
       Jc.col(j) = (Vec3(J.col(j).tail<3>()) + w.cross(c)) / (w.squaredNorm() > 0.0 ? scale_ : 1.0);
     }
     const double big = std::max({Jc.col(0).squaredNorm(), Jc.col(1).squaredNorm(), Jc.col(2).squaredNorm()});
-    const double wrist = a4.cross(a6).norm();
-    doubt = doubt || wrist < near_singular || std::abs(Jc.determinant()) < near_singular * big;
-    if (wrist > std::min(20.0 * defect_, 0.02) || nraw + 7 > capacity) continue;
-    const double sign = a4.dot(a6) > 0.0 ? 1.0 : -1.0;
-    for (int k = 1; k < 8; ++k, ++nraw) {
-      raw[nraw] = raw[i];
-      raw[nraw].q[3] += k * M_PI / 4.0, raw[nraw].q[5] -= sign * k * M_PI / 4.0;
-      raw[nraw].flags &= ~kWristSingular, raw[nraw].residual = 1.0;
-      detail::refine_on_fk(chain_, T, raw[nraw].q, 3, scale_, 4, 1.0);
+    const double wrist = a4.cross(a6).norm(), centre = std::abs(Jc.determinant()) / big;
+    doubt = doubt || wrist < near_singular || centre < near_singular;
+    if (wrist <= start_below) {
+      const double sign = a4.dot(a6) > 0.0 ? 1.0 : -1.0, dq[6] = {0, 0, 0, 1, 0, -sign};
+      add_starts(i, dq, 3);
+    }
+    if (centre <= start_below) {
+      Vec3 n = Vec3::Zero();  // the rows' largest cross product
+      for (int a = 0; a < 3; ++a) {
+        const Vec3 m = Vec3(Jc.row(a)).cross(Vec3(Jc.row((a + 1) % 3)));
+        if (m.squaredNorm() > n.squaredNorm()) n = m;
+      }
+      if (!(n.squaredNorm() > 0.0)) continue;
+      n.normalize();
+      int held = 0;
+      double dq[6] = {0, 0, 0, 0, 0, 0};
+      for (int j = 0; j < 3; ++j) {
+        dq[j] = n[j] * (ax_[j].type == JointType::Revolute ? 1.0 : scale_);
+        if (std::abs(n[j]) > std::abs(n[held])) held = j;
+      }
+      add_starts(i, dq, held);
     }
   }
   return doubt;
