@@ -1099,7 +1099,7 @@ int ClosedFormIK::solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) c
   return nraw;
 }
 
-bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity) const {
+bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity, bool singular_starts) const {
   const int n0 = nraw;
   bool doubt = defect_ > kNearFamilyTol;  // a family this far off (kNearSlideBand): the elimination always
   // a double root of the family's closed form (a fold: the pose on the boundary of a branch's
@@ -1117,6 +1117,7 @@ bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int ca
   // family's, so Newton from these may miss some when σ_min is below ~√defect: the wrist
   // (axes 4 and 6 nearly parallel) or the wrist centre's 3 × 3 Jacobian in joints 1–3 (its
   // determinant over its largest squared column, lengths in units of the reach).
+  // Where the elimination solves the poses in doubt, that is all; else (the only solver) more starts.
   // A nearly singular wrist (axes 4 and 6 within 20 defect, at most 0.02, of parallel): only θ4 ±
   // θ6 is well determined by the family's wrist, θ4 itself moved by up to ~defect / sin θ5 on the
   // chain: starts with θ4 turned by kπ/4 (and θ6 back, keeping the sum or difference), the other
@@ -1124,7 +1125,7 @@ bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int ca
   // wrist centre (the same measure for the 3 × 3 Jacobian, e.g. the centre near axis 1 or 2: a
   // free joint for the family): starts turned by kπ/4 along its null vector n, the joint with the
   // largest share of n held for the fit.
-  const double near_singular = std::sqrt(defect_), start_below = std::min(20.0 * defect_, 0.02);
+  const double near_singular = std::sqrt(defect_), start_below = singular_starts ? std::min(20.0 * defect_, 0.02) : -1.0;
   auto add_starts = [&](int i, const double* dq, int held) {
     for (int k = 1; k < 8 && nraw < capacity; ++k, ++nraw) {
       raw[nraw] = raw[i];
@@ -1441,7 +1442,7 @@ int ClosedFormIK::solve_impl(const Mat4& T, double* out, int capacity, const Sol
       SolveOptions o;
       o.limits = false, o.q_ref = opt.q_ref;
       near_doubt = false;
-      kn = std::min(near_->solve_impl(T, qn, kMaxBranches, o, fn, nullptr, &near_doubt), kMaxBranches);
+      kn = std::min(near_->solve_impl(T, qn, kMaxBranches, o, fn, nullptr, general_ ? &near_doubt : nullptr), kMaxBranches);
       near_doubt = near_doubt || kn == 0;  // (the pose beyond the family's reach, not the chain's?)
     }
     if (general_ && near_doubt) {
@@ -1467,7 +1468,10 @@ int ClosedFormIK::solve_impl(const Mat4& T, double* out, int capacity, const Sol
     if (opt.limits)
       for (int i = 0; i < nraw; ++i)
         if (raw[i].flags & kPositionSingular) position_within_limits(T, i, q_free, raw);
-    if (defect_ > 1e-10 && near_family_starts(T, raw, nraw, kRaw) && doubt) *doubt = true;
+    // (the starts at singular sets also beside the elimination for a prismatic chain: its single
+    // grouping misses poses there too)
+    const bool slide = std::any_of(ax_, ax_ + 6, [](const Axis& a) { return a.type == JointType::Prismatic; });
+    if (defect_ > 1e-10 && near_family_starts(T, raw, nraw, kRaw, !doubt || slide) && doubt) *doubt = true;
   }
   const int n = 6;
   int count = 0;

@@ -140,14 +140,15 @@ class ClosedFormIK {
   };
   int solve_spherical(const Mat4& T, const double* q_ref, Raw* raw) const;
   // a family that holds only nearly (defect_ > 0): more starts for Newton on the chain where the
-  // family's closed form is a poor one (at folds, at a nearly singular wrist), appended to raw
-  // (nraw grows, at most to capacity); returns whether the closed form is in doubt (a fold, or a
-  // candidate near the family's singular sets)
-  bool near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity) const;
+  // family's closed form is a poor one (at folds; with singular_starts, at a nearly singular wrist
+  // or wrist centre), appended to raw (nraw grows, at most to capacity); returns whether the
+  // closed form is in doubt (a fold, or a candidate near the family's singular sets)
+  bool near_family_starts(const Mat4& T, Raw* raw, int& nraw, int capacity, bool singular_starts) const;
   // the wrist centre for the pose T (spherical wrist; normalized units)
   Vec3 wrist_centre_of(const Mat4& T) const;
-  // solve; with `doubt`, sets it where a near family's closed form is in doubt (it needed more
-  // starts, or a branch was lost on the chain: near the family's singularities)
+  // solve; with `doubt` (the elimination then solves the poses in doubt), sets it where a near
+  // family's closed form is in doubt (a fold, a candidate near the family's singular sets, or a
+  // branch lost on the chain); without, more starts there instead
   int solve_impl(const Mat4& T, double* out, int capacity, const SolveOptions& opt, std::uint8_t* flags,
                  double* free_interval, bool* doubt) const;
   int solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) const;
@@ -174,7 +175,7 @@ class ClosedFormIK {
   int max_branches_ = 8;
   double scale_ = 1.0;  // lengths are divided by it internally
   double defect_ = 0.0;  // how far the geometry is from the family's (within the tolerance): then every branch is refined
-  double reach_tol_ = 1e-9;  // a subproblem's |c| beyond its reach by this (relative) is its double root: 10 × defect_
+  double reach_tol_ = 1e-9;  // a subproblem's |c| beyond its reach by this (relative) is its double root: 10 (spherical wrist: 100) × defect_
   Axis ax_[6];
   Mat4 home_inv_;
   // spherical wrist
