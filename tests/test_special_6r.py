@@ -248,21 +248,43 @@ def test_prismatic_root_arms():
 def test_calibrated_stanford_arm():
     """The Stanford arm (RRPRRR) with DH perturbed by N(0, size^2), 2 000 poses per size: 100% of the
     generating q found. Within 5e-4 of its family the family's closed form on the chain itself
-    (Newton-polished, with more starts at its folds and at a nearly singular wrist), within 1e-2
-    that and the elimination with d3 as the root together, beyond it the elimination alone."""
+    (Newton-polished, with more starts at its folds and near its singular sets), within 5e-2 that
+    and the elimination with d3 as the root (where the closed form is in doubt; beyond 1e-2
+    always), beyond it the elimination alone."""
     t = robots.dh_table("stanford_arm")
     rng = np.random.default_rng(4242)
     for size in CALIBRATION_SIZES:
         p = lambda x: x + size * rng.normal(size=6)  # noqa: E731
         chain = sk.Chain.from_dh(p(t.a), p(t.alpha), p(t.d), p(t.theta_offset), t.joint_types)
         route = ik.Solver(chain).route
-        assert route == ("near family" if size <= 1e-4 else "elimination" if size >= 1e-1 else route), (size, route)
+        assert route == "near family" if size <= 1e-4 else route == "elimination" if size >= 1e-1 else \
+            route in ("near family", "elimination and near family"), (size, route)
         Q = rng.uniform(-np.pi, np.pi, (2000, 6))
         Q[:, 2] = rng.uniform(0.3, 0.8, 2000)
         sols, index = ik.solve_batch(chain, chain.fk_batch(Q), limits=False)
         for i, q in enumerate(Q):
             S = sols[index == i]
             assert len(S) and _wrapped(S - q).max(axis=1).min() <= 1e-6, (size, route, q)
+
+
+def test_near_family_first_loses_no_row_of_the_elimination():
+    """A PUMA calibrated by 1e-6 ... 1e-4 (its elimination needs the eigenvalue method): the family's
+    closed form on the chain goes first and the elimination only solves the poses in doubt; every
+    row General6R finds on its own is among ik.solve's, on 300 poses per size."""
+    rng = np.random.default_rng(616)
+    routed = 0
+    for size in (1e-6, 1e-5, 1e-4, 1e-4, 1e-4):
+        chain = _calibrated("puma560", size, rng)
+        if ik.Solver(chain).route != "elimination and near family":
+            continue  # (a draw whose survey chose the determinant: the elimination alone)
+        routed += 1
+        g = ik.General6R(chain)
+        for q in rng.uniform(-np.pi, np.pi, (300, 6)):
+            T = chain.fk(q)
+            S, G = ik.solve(chain, T, limits=False), g.solve(T)
+            for x in G:
+                assert len(S) and _wrapped(S - x).max(axis=1).min() <= 1e-6, (size, q, x)
+    assert routed >= 3
 
 
 def test_near_family_folds_and_singular_wrists():

@@ -203,7 +203,8 @@ pose_index (K,)) computed in C++ threads with the GIL released.)doc")
       .def_property_readonly("classification", &ClosedFormIK::classification)
       .def_property_readonly("route", &ClosedFormIK::route,
                              "What solves the chain: 'closed form', 'elimination' (General6R), 'near family' (the "
-                             "closed form of a family within 1e-2, Newton-polished) or 'elimination and near family' (that "
+                             "closed form of a family within 1e-2, 5e-2 for a prismatic chain, Newton-polished) or 'elimination and "
+                             "near family' (that "
                              "closed form, and the elimination for poses near the family's singularities: a chain "
                              "with a prismatic joint near a family, or a 6R near a spherical-wrist family whose "
                              "elimination needs its eigenvalue method).")

@@ -568,10 +568,16 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
       // spherical-wrist family whose elimination needs the eigenvalues (as a PUMA calibrated by
       // ≤ 1e-4: 57–59 µs per pose against ~20), it is tried first, the elimination where it is in
       // doubt (near the family's singularities, see near_family_starts).
-      const double near_tol = slide ? kNearSlideBand : kNearFamilyTol;
+      // The family at the smallest tolerance that has one (kNearSlideBand only beside the
+      // elimination): the closest classification (e.g. an oblique wrist stays oblique).
+      double near_tol = 0.0;
+      Family near_family = Family::None;
+      for (const double t : {kNearSlideTol, kNearFamilyTol, kNearSlideBand})
+        if (near_family == Family::None && tol < t && (t != kNearSlideBand || (slide && general_)))
+          near_tol = t, near_family = classify(chain, t).family;
       const bool eigen_only = general_ && general_->method() == General6RMethod::Eigenvalues &&
-                              classify(chain, near_tol).family == Family::SphericalWrist;
-      if ((!general_ || slide || eigen_only) && tol < near_tol && classify(chain, near_tol).family != Family::None) {
+                              near_family == Family::SphericalWrist;
+      if ((!general_ || slide || eigen_only) && near_family != Family::None) {
         try {
           near_ = std::make_shared<const ClosedFormIK>(chain, near_tol);
         } catch (const std::invalid_argument&) {
@@ -1105,12 +1111,13 @@ bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int ca
   // a double root of the family's closed form (a fold: the pose on the boundary of a branch's
   // reach, residual ≥ 1) stands for two solutions of the chain, or none, within ~√defect of it;
   // Newton from the fold point itself meets a nearly singular J
-  for (int i = 0; i < n0 && nraw + 2 <= capacity; ++i)
+  for (int i = 0; i < n0; ++i)
     if (raw[i].residual >= 1.0 && !(raw[i].flags & (kWristSingular | kPositionSingular))) {
+      doubt = true;
+      if (nraw + 2 > capacity) continue;
       double s[12];
       const int k = detail::fold_starts(chain_, T, raw[i].q, scale_, s);
       for (int j = 0; j < k; ++j, ++nraw) raw[nraw] = raw[i], std::copy(s + 6 * j, s + 6 * j + 6, raw[nraw].q);
-      doubt = true;
     }
   if (class_.family != Family::SphericalWrist) return doubt;
   // Near the family's singular sets the chain's solutions move by ~defect / σ_min from the
@@ -1127,6 +1134,7 @@ bool ClosedFormIK::near_family_starts(const Mat4& T, Raw* raw, int& nraw, int ca
   // largest share of n held for the fit.
   const double near_singular = std::sqrt(defect_), start_below = singular_starts ? std::min(20.0 * defect_, 0.02) : -1.0;
   auto add_starts = [&](int i, const double* dq, int held) {
+    doubt = doubt || nraw + 7 > capacity;
     for (int k = 1; k < 8 && nraw < capacity; ++k, ++nraw) {
       raw[nraw] = raw[i];
       for (int j = 0; j < 6; ++j) raw[nraw].q[j] += k * M_PI / 4.0 * dq[j];
@@ -1428,9 +1436,10 @@ int ClosedFormIK::solve_impl(const Mat4& T, double* out, int capacity, const Sol
     return k;
   }
   // the three-parallel quartic may add near-duplicates near its singularity, a near family starts (near_family_starts)
-  constexpr int kRaw = 4 * kMaxBranches;
+  constexpr int kRaw = 8 * kMaxBranches;
   Raw raw[kRaw];
   int nraw = 0, first_near = kRaw;  // raw[first_near …] from the near family's closed form
+  int n_family = 0;                  // raw[… n_family) the family's own branches (then starts)
   if (general_ || near_) {  // verified already (Newton-polished on fk to 1e-10)
     // with both, the near family's closed form, and the elimination where that is in doubt (near
     // the family's singularities, where the chain's solutions move far from the family's)
@@ -1471,6 +1480,7 @@ int ClosedFormIK::solve_impl(const Mat4& T, double* out, int capacity, const Sol
     // (the starts at singular sets also beside the elimination for a prismatic chain: its single
     // grouping misses poses there too)
     const bool slide = std::any_of(ax_, ax_ + 6, [](const Axis& a) { return a.type == JointType::Prismatic; });
+    n_family = nraw;
     if (defect_ > 1e-10 && near_family_starts(T, raw, nraw, kRaw, !doubt || slide) && doubt) *doubt = true;
   }
   const int n = 6;
@@ -1515,6 +1525,8 @@ int ClosedFormIK::solve_impl(const Mat4& T, double* out, int capacity, const Sol
         dup = dj <= tol;
       }
     }
+    // two of a near family's own branches on one solution of the chain: one may be lost
+    if (dup && doubt && defect_ > 1e-10 && i < n_family) *doubt = true;
     if (dup || nkept == max_branches_) continue;
     if (!std::all_of(q, q + n, [](double v) { return std::isfinite(v); })) continue;  // (a pose beyond overflow)
     kept_loose[nkept] = loose;

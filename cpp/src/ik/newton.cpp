@@ -128,7 +128,9 @@ int fold_starts(const Chain& chain, const Mat4& T, const double* q0, double scal
   J.bottomRows<3>() /= scale;
   const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(J * unit.asDiagonal(), Eigen::ComputeFullU | Eigen::ComputeFullV);
   Vec6 dx = Vec6::Zero();
-  for (int k = 0; k < 5; ++k) dx += (svd.matrixU().col(k).dot(e0) / svd.singularValues()[k]) * svd.matrixV().col(k);
+  for (int k = 0; k < 5; ++k)  // (a second nearly singular direction left alone: no jump along it)
+    if (svd.singularValues()[k] > 1e-6 * svd.singularValues()[0])
+      dx += (svd.matrixU().col(k).dot(e0) / svd.singularValues()[k]) * svd.matrixV().col(k);
   q += unit.cwiseProduct(dx);
   const Vec6 u = svd.matrixU().col(5), step = unit.cwiseProduct(svd.matrixV().col(5));
   constexpr double h = 1e-3;

@@ -66,7 +66,9 @@ class ClosedFormIK {
   static constexpr int kMaxCopies = 16;
   /// A 6R chain without a family to `tol` but with one to this tolerance (e.g. a calibrated arm,
   /// wrist axes missing each other by 1e-4 of the reach), should General6R refuse it, is solved by
-  /// that family's closed form on the chain itself, every branch Newton-polished on fk (20 steps).
+  /// that family's closed form on the chain itself, every branch Newton-polished on fk (20 steps);
+  /// should its General6R need the eigenvalue method and the family be a spherical wrist, by that
+  /// closed form first and General6R for the poses where it is in doubt.
   static constexpr double kNearFamilyTol = 1e-2;
   /// A chain with a prismatic joint and no family within 1e-9 but one within this: that family's
   /// closed form on the chain (Newton-polished) rather than the elimination (nearly degenerate
@@ -148,7 +150,8 @@ class ClosedFormIK {
   Vec3 wrist_centre_of(const Mat4& T) const;
   // solve; with `doubt` (the elimination then solves the poses in doubt), sets it where a near
   // family's closed form is in doubt (a fold, a candidate near the family's singular sets, or a
-  // branch lost on the chain); without, more starts there instead
+  // branch lost or two branches on one solution); without (or with a prismatic joint), more starts
+  // there instead
   int solve_impl(const Mat4& T, double* out, int capacity, const SolveOptions& opt, std::uint8_t* flags,
                  double* free_interval, bool* doubt) const;
   int solve_parallel(const Mat4& T, const double* q_ref, Raw* raw) const;
@@ -171,7 +174,7 @@ class ClosedFormIK {
   Classification class_;
   std::shared_ptr<const ClosedFormIK> reversed_;  // set when the family is the reversed chain's
   std::shared_ptr<const General6R> general_;      // set when there is no family (a general 6R)
-  std::shared_ptr<const ClosedFormIK> near_;       // no family nor General6R, a family within kNearFamilyTol
+  std::shared_ptr<const ClosedFormIK> near_;       // no family to tol, one within kNearSlideTol, kNearFamilyTol or (beside General6R, prismatic) kNearSlideBand
   int max_branches_ = 8;
   double scale_ = 1.0;  // lengths are divided by it internally
   double defect_ = 0.0;  // how far the geometry is from the family's (within the tolerance): then every branch is refined
