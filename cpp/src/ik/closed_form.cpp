@@ -568,12 +568,15 @@ ClosedFormIK::ClosedFormIK(const Chain& chain, double tol) : chain_(chain), clas
       // spherical-wrist family whose elimination needs the eigenvalues (as a PUMA calibrated by
       // ≤ 1e-4: 57–59 µs per pose against ~20), it is tried first, the elimination where it is in
       // doubt (near the family's singularities, see near_family_starts).
-      // The family at the smallest tolerance that has one (kNearSlideBand only beside the
-      // elimination): the closest classification (e.g. an oblique wrist stays oblique).
+      // The family at the smallest tolerance that has one (the closest classification: e.g. an
+      // oblique wrist stays oblique), but kNearSlideBand for a prismatic chain beside the
+      // elimination (its defect then measures how far the chain is from the family's orthogonal
+      // wrist: the doubt thresholds and starts scale with it; measured on the Stanford arm
+      // calibrated by 1e-2, 10 of 20 000 poses were lost with the closer, oblique, family)
       double near_tol = 0.0;
       Family near_family = Family::None;
       for (const double t : {kNearSlideTol, kNearFamilyTol, kNearSlideBand})
-        if (near_family == Family::None && tol < t && (t != kNearSlideBand || (slide && general_)))
+        if (near_family == Family::None && tol < t && (t == kNearSlideBand) == (slide && general_ != nullptr))
           near_tol = t, near_family = classify(chain, t).family;
       const bool eigen_only = general_ && general_->method() == General6RMethod::Eigenvalues &&
                               near_family == Family::SphericalWrist;
