@@ -47,6 +47,17 @@ Eigen::Matrix<double, 6, 1> solve6(const Jacobian& J, const Twist& b) noexcept {
   return x;
 }
 
+/// The space twist that moves fk F onto T to first order, [dw; dp − dw × p] (dw ≈ the rotation
+/// error, dp the translation's, p F's position); dp is written to *dp.
+Twist twist_error(const Mat4& T, const Mat4& F, Vec3* dp) {
+  const Vec3 p = F.topRightCorner<3, 1>();
+  const Vec3 dw = lie::vee3(T.topLeftCorner<3, 3>() * F.topLeftCorner<3, 3>().transpose());
+  *dp = Vec3(T.topRightCorner<3, 1>()) - p;
+  Twist V;
+  V << dw, *dp - dw.cross(p);
+  return V;
+}
+
 }  // namespace
 
 bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, double scale, int iterations,
@@ -65,22 +76,18 @@ bool refine_on_fk(const Chain& chain, const Mat4& T, double* q, int fixed, doubl
     }
     return chain.fk(qv);
   };
-  const Mat3 RT = T.topLeftCorner<3, 3>();
-  const Vec3 pT = T.topRightCorner<3, 1>();
   Eigen::Matrix<double, 6, 1> best = qv;
   double best_err = 1e300;
   Jacobian J;
   const Jacobian* Jp = start ? start->J : nullptr;  // J_s at q, when known
   Mat4 F = start && start->F ? *start->F : evaluate(nullptr);
   for (int it = 0;; ++it) {
-    const Vec3 dp = pT - F.topRightCorner<3, 1>();
-    const Vec3 dw = lie::vee3(RT * F.topLeftCorner<3, 3>().transpose());  // ≈ rotation error (small)
-    const double err = std::max(dp.norm() / scale, dw.norm());
+    Vec3 dp;
+    const Twist V = twist_error(T, F, &dp);
+    const double err = std::max(dp.norm() / scale, V.head<3>().norm());
     if (err < best_err) best_err = err, best = qv;
     if (err <= 1e-15 || err > give_up || it + 1 >= iterations) break;
     if (!Jp) F = evaluate(&J), Jp = &J;
-    Twist V;
-    V << dw, dp - dw.cross(Vec3(F.topRightCorner<3, 1>()));
     Eigen::Matrix<double, 6, 1> dq = Eigen::Matrix<double, 6, 1>::Zero();
     if (fixed < 0) {
       dq = solve6(*Jp, V);
@@ -116,10 +123,9 @@ int fold_starts(const Chain& chain, const Mat4& T, const double* q0, double scal
     Mat4 F;
     if (J) *J = chain.jacobian_space(q, F);
     else F = chain.fk(q);
-    const Vec3 p = F.topRightCorner<3, 1>();
-    const Vec3 dw = lie::vee3(T.topLeftCorner<3, 3>() * F.topLeftCorner<3, 3>().transpose());
-    Vec6 V;
-    V << dw, (Vec3(T.topRightCorner<3, 1>()) - p - dw.cross(p)) / scale;
+    Vec3 dp;
+    Vec6 V = twist_error(T, F, &dp);
+    V.tail<3>() /= scale;
     return V;
   };
   Vec6 q = Eigen::Map<const Vec6>(q0);
