@@ -86,6 +86,36 @@ def test_groupings_agree(name):
                 assert _wrapped(sets[0] - s).max(axis=1).min() <= 1e-6
 
 
+@pytest.mark.parametrize("name", ["fanuc_crx10ia", "yaskawa_hc10", "rokae_xmate_cr7"])
+def test_paired_solutions_by_the_square_determinant(name):
+    """On these arms every solution has a partner with the same last two joints (a symmetry of the
+    geometry); the default solver eliminates so that its root is such a joint, where det M is a
+    perfect square. Over 3 000 poses its solution sets hold those of the eigenvalue method with
+    another joint eliminated (root joint 2, where the partners differ) and are as large in all but
+    a few (where the other misses some at near-singular clusters: e.g. 4 of 12 exact rows, pose
+    1487 of the HC10's); every row reproduces the pose, and its partner is a row too."""
+    chain = arm(name)
+    reach = _reach(chain)
+    square = ik.General6R(chain)
+    assert square.roles[2] in (4, 5), square.roles
+    other = ik.General6R(chain, method="eigenvalues", eliminate=4)
+    assert other.roles[2] not in (4, 5)
+    rng = np.random.default_rng(23)
+    Ts = chain.fk_batch(rng.uniform(-np.pi, np.pi, (3000, 6)))
+    more = 0
+    for T in Ts:
+        S, R = square.solve(T), other.solve(T)
+        assert len(S) >= len(R), (T, len(S), len(R))
+        more += len(S) > len(R)
+        for r in R:
+            assert _wrapped(S - r).max(axis=1).min() <= 1e-6
+        for s in S:
+            assert _pose_error(chain, s, T, reach) <= 2e-10
+            partners = _wrapped(S[:, 4:] - s[4:]).max(axis=1) <= 1e-8
+            assert partners.sum() >= 2, s  # itself and its partner
+    assert more <= 3
+
+
 def _newton_multistart(chain, T, rng, starts=150, iters=40):
     """Solutions found by damped Newton on fk from random starts (independent of any elimination)."""
     found = []

@@ -165,8 +165,11 @@ def general_6r(chain: Chain, T) -> np.ndarray:
     joint or read from the tool to the base, so six groupings exist, each eliminating a different
     joint (``General6R(chain, eliminate=j)``, ``General6R.roles``). ``General6R(chain)`` keeps the
     best conditioned of those that pass a self-check (probe poses give back their angles):
-    preferably one whose theta3 no two solutions share and whose candidates are accurate before the
-    Newton polish, then, on a survey of 16 more poses, the one that misses the fewest generating
+    preferably one whose theta3 no two solutions share, or every solution shares with another (a
+    symmetry, as on the FANUC CRX, Yaskawa HC10 and ROKAE xMate, whose solutions pair up with the
+    same last two joints: det M is then +-q^2, q of degree 4 fitted to the samples, its roots the
+    double roots), and whose candidates are accurate before the Newton polish, then, on a survey of
+    16 more poses, the one that misses the fewest generating
     angles, then redoes the fewest poses by the eigenvalues (the fastest). ``method='auto'`` (the
     default) then uses the eigenvalues directly if the determinant could not resolve three in four
     of the survey's poses (``General6R(chain, eliminate=j)`` takes that grouping as it is, without

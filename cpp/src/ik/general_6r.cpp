@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <array>
+#include <complex>
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
@@ -146,7 +147,7 @@ General6R::General6R(const Chain& chain, General6RMethod method)
     if (prismatic_ < 0 || roles[2] == prismatic_) quality[i] = setup(variant_at(i));
     else quality[i].regular = false;
   }
-  auto rank = [](const Probe& p) { return p.regular ? (p.shared ? 2 : 0) + (p.accurate() ? 0 : 1) : 4; };
+  auto rank = [](const Probe& p) { return p.regular ? (p.shared && !p.square ? 2 : 0) + (p.accurate() ? 0 : 1) : 4; };
   int top = 4;
   for (const Probe& p : quality) top = std::min(top, rank(p));
   if (top == 4)
@@ -165,7 +166,7 @@ General6R::General6R(const Chain& chain, General6RMethod method)
   int best = -1;
   for (int i = 0; i < kVariants; ++i) {
     if (rank(quality[i]) != top) continue;
-    fit(variant_at(i));
+    fit(variant_at(i), quality[i].square);
     Probe& p = quality[i];
     for (int k = 0; k < kSurvey; ++k) {
       double q[6];
@@ -183,7 +184,7 @@ General6R::General6R(const Chain& chain, General6RMethod method)
   if (prismatic_ >= 0 && quality[best].missed > 2)
     throw std::invalid_argument("General6R: the grouping with the prismatic joint as its root misses poses of its "
                                 "survey (nearly degenerate, as near a closed-form family)");
-  fit(variant_at(best));
+  fit(variant_at(best), quality[best].square);
   // (3) the determinant, unless it could not resolve three in four of the poses (then trying it first
   // costs more than it saves: measured 86 against 58 µs per pose on a PUMA 560 calibrated by 1e-6)
   if (method_ == General6RMethod::Auto)
@@ -222,8 +223,8 @@ bool General6R::Probe::accurate() const noexcept {
   return raw_error <= 1e-9;
 }
 
-void General6R::fit(const General6RVariant& variant) {
-  variant_ = variant;
+void General6R::fit(const General6RVariant& variant, bool square) {
+  variant_ = variant, square_ = square;
   variant.roles(role_);
   Mat4 F[6];
   joint_frames(chain_, F);
@@ -289,6 +290,17 @@ void General6R::fit(const General6RVariant& variant) {
 
 General6R::Probe General6R::setup(const General6RVariant& variant) {
   fit(variant);
+  Probe quality = self_check();
+  if (quality.regular && quality.shared && !quality.unpaired) {
+    square_ = true;
+    Probe as_square = self_check();
+    if (as_square.regular && !as_square.unpaired) quality = as_square, quality.square = true;
+    square_ = quality.square;
+  }
+  return quality;
+}
+
+General6R::Probe General6R::self_check() {
   const double probes[3][6] = {{0.3, -0.7, 1.1, 0.4, -1.3, 0.9}, {-2.1, 0.5, -0.4, 2.6, 0.8, -1.7}, {1.4, 2.2, -2.8, -0.9, 2.0, 0.2}};
   Probe quality;
   for (const auto& q : probes)
@@ -300,7 +312,10 @@ General6R::Probe General6R::setup(const General6RVariant& variant) {
 }
 
 double General6R::gap(int j, double a, double b) const noexcept {
-  return j == prismatic_ ? std::abs(a - b) / scale_ : std::abs(std::remainder(a - b, kTwoPi));
+  if (j == prismatic_) return std::abs(a - b) / scale_;
+  double d = std::abs(a - b);  // (angles in [−π, π] mostly: no remainder then)
+  if (d > kTwoPi) d = std::abs(std::remainder(d, kTwoPi));
+  return std::min(d, kTwoPi - d);
 }
 
 bool General6R::probe(const double* q_in, Probe& quality) const {
@@ -324,10 +339,14 @@ bool General6R::probe(const double* q_in, Probe& quality) const {
   }
   if (!found) ++quality.missed;
   // solutions sharing the determinant's angle θ3 (a symmetry of the geometry, e.g. wrist flips
-  // that keep joint 5): its roots are all double, where the null vectors are the least reliable
-  for (int s = 0; s < k; ++s)
-    for (int t = s + 1; t < k; ++t)
-      if (gap(role_[2], sols[6 * s + role_[2]], sols[6 * t + role_[2]]) <= 1e-8) quality.shared = true;
+  // that keep joint 5): double roots, where the null vectors are the least reliable, unless every
+  // solution shares it (then det M is a square: square_)
+  for (int s = 0; s < k; ++s) {
+    bool paired = false;
+    for (int t = 0; t < k; ++t)
+      if (t != s && gap(role_[2], sols[6 * s + role_[2]], sols[6 * t + role_[2]]) <= 1e-8) paired = true;
+    quality.shared = quality.shared || paired, quality.unpaired = quality.unpaired || !paired;
+  }
   return found;
 }
 
@@ -365,6 +384,7 @@ struct PivotOrder {
 struct Reduced {
   double g0[6][9], g3[6][9];  // [Ca | Cb Cc] and [Cc | Ca Cb]: pivot rows become [U | T]
   double S[6][6];             // the reduced equations: U above the diagonal, L's multipliers below
+  double S0[6][6];            // the reduced equations before their LU
   double inv0[3], inv3[3], invS[6];  // the pivots' reciprocals (a zero pivot taken as 1e-30)
   PivotOrder order;
   double det;
@@ -415,6 +435,7 @@ struct Reduced {
     double d = eliminate3(g0, order.r0, order.sign, inv0) * eliminate3(g3, order.r3, order.sign, inv3);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 6; ++j) S[i][j] = g0[r0[i + 3]][j + 3], S[i + 3][j] = g3[r3[i + 3]][j + 3];
+    std::copy(&S[0][0], &S[0][0] + 36, &S0[0][0]);
 #pragma GCC unroll 6
     for (int k = 0; k < 6; ++k) {
       pivot(S, order.rS, k, order.sign);
@@ -447,6 +468,41 @@ struct Reduced {
       for (int j = k + 1; j < 6; ++j) w[k] -= sk[j] * w[j];
       w[k] *= invS[k];
     }
+    return completed(w);
+  }
+
+  /// Where M's null space is two-dimensional (two solutions sharing θ3): two orthonormal vectors
+  /// spanning it, completed as in null_vector from the complement of S's row space (the LU above
+  /// does not reveal a rank deficiency of two: one direction swamps the other). The row space: 4
+  /// rows orthonormalised by Gram–Schmidt, each step taking the largest remainder (as a
+  /// column-pivoted QR of Sᵀ); its complement: the two largest remainders of the unit vectors.
+  void null_space2(Vec12& z0, Vec12& z1) const {
+    using Vec6 = Eigen::Matrix<double, 6, 1>;
+    Vec6 rows[6], basis[6];
+    for (int i = 0; i < 6; ++i) rows[i] = Eigen::Map<const Vec6>(S0[i]);
+    auto extend = [&](Vec6* pool, int n, int& nb) {  // the largest remainder of the pool, into the basis
+      int best = 0;
+      for (int i = 1; i < n; ++i)
+        if (pool[i].squaredNorm() > pool[best].squaredNorm()) best = i;
+      const Vec6 b = pool[best].normalized();
+      basis[nb++] = b;
+      for (int i = 0; i < n; ++i) pool[i] -= pool[i].dot(b) * b;
+    };
+    int nb = 0;
+    for (int k = 0; k < 4; ++k) extend(rows, 6, nb);
+    Vec6 units[6];
+    for (int i = 0; i < 6; ++i) {
+      units[i] = Vec6::Unit(i);
+      for (int k = 0; k < 4; ++k) units[i] -= units[i].dot(basis[k]) * basis[k];
+    }
+    extend(units, 6, nb), extend(units, 6, nb);
+    z0 = completed(basis[4].data()).normalized();
+    z1 = completed(basis[5].data());
+    z1 = (z1 - z1.dot(z0) * z0).normalized();
+  }
+
+  /// m = (u0, w, u3) from w: u0 = −U0⁻¹ T0 w and u3 likewise.
+  Vec12 completed(const double* w) const {
     Vec12 m;
     for (int j = 0; j < 6; ++j) m[3 + j] = w[j];
     for (int side = 0; side < 2; ++side) {
@@ -479,6 +535,38 @@ double structure_residual(const Vec12& z) {
   return r / z.squaredNorm();
 }
 
+/// The half-angle tangents of a monomial vector m_{3i+j} ∝ x4^i x5^j as ratios x4 = n4 / e4 (m_{3(i+1)+j}
+/// / m_{3i+j}) and x5 = n5 / e5 (m_{3i+j+1} / m_{3i+j}), each from the pair of largest norm: x = ∞
+/// (θ' = π) is then no special case.
+void half_angle_ratios(const Vec12& m, double& n4, double& e4, double& n5, double& e5) {
+  auto norm2 = [&](int a) { return m[a] * m[a]; };
+  int d4 = 0, d5 = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (norm2(3 * i + j + 3) + norm2(3 * i + j) > norm2(d4 + 3) + norm2(d4)) d4 = 3 * i + j;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 2; ++j)
+      if (norm2(3 * i + j + 1) + norm2(3 * i + j) > norm2(d5 + 1) + norm2(d5)) d5 = 3 * i + j;
+  n4 = m[d4 + 3], e4 = m[d4], n5 = m[d5 + 1], e5 = m[d5];
+}
+
+/// |z − m̂| for unit z and the unit monomial vector m̂ ∝ (e4^{3−i} n4^i e5^{2−j} n5^j) of z's own
+/// ratios (sign matched): zero for a monomial vector, whatever the sizes of its entries (the
+/// relations of structure_residual are relative to |z|², blind to entries far below the largest).
+double monomial_distance(const Vec12& z) {
+  double n4, e4, n5, e5;
+  half_angle_ratios(z, n4, e4, n5, e5);
+  const double h4 = std::sqrt(n4 * n4 + e4 * e4), h5 = std::sqrt(n5 * n5 + e5 * e5);  // (z is a unit vector)
+  if (!(h4 > 0.0) || !(h5 > 0.0)) return 2.0;
+  n4 /= h4, e4 /= h4, n5 /= h5, e5 /= h5;
+  const double u[4] = {e4 * e4 * e4, e4 * e4 * n4, e4 * n4 * n4, n4 * n4 * n4}, v[3] = {e5 * e5, e5 * n5, n5 * n5};
+  Vec12 m;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) m[3 * i + j] = u[i] * v[j];
+  m.normalize();
+  return std::min((z - m).norm(), (z + m).norm());
+}
+
 /// a + 2πk in [−π, π].
 double wrap_angle(double a) {
   if (std::abs(a) > M_PI) a -= kTwoPi * std::round(a / kTwoPi);
@@ -491,12 +579,66 @@ constexpr int kDetSamples = 17;  // det M(θ) is a trigonometric polynomial of d
 
 namespace {
 
+/// q with det M(θ) = ± q(θ)² (General6R::square_), q(θ) = qa[0] + Σ_{k ≤ 4} qa[k] cos kθ + qb[k]
+/// sin kθ, from det M's 17 samples v (at θ_j = 2π j / 17) and coefficients a, b: Gauss–Newton on
+/// the samples from the square root of the leading coefficients (in z = e^{iθ}, z⁸ det M = ± Q(z)²
+/// with Q = z⁴ q: Q's top five coefficients from det M's top five). False unless it fits the
+/// samples to 1e-9 of the largest.
+bool square_root(const double* v, const double* a, const double* b, double* qa, double* qb) {
+  using Basis = Eigen::Matrix<double, kDetSamples, 9>;  // (1, cos θ, sin θ, …, cos 4θ, sin 4θ) at θ_j
+  static const Basis basis = [] {
+    Basis B;
+    for (int j = 0; j < kDetSamples; ++j) {
+      B(j, 0) = 1.0;
+      for (int k = 1; k <= 4; ++k)
+        B(j, 2 * k - 1) = std::cos(kTwoPi * j * k / kDetSamples), B(j, 2 * k) = std::sin(kTwoPi * j * k / kDetSamples);
+    }
+    return B;
+  }();
+  const Eigen::Map<const Eigen::Matrix<double, kDetSamples, 1>> samples(v);
+  const double big = samples.cwiseAbs().maxCoeff();
+  if (!(big > 0.0)) return false;
+  int jmax;
+  samples.cwiseAbs().maxCoeff(&jmax);
+  const double sign = samples[jmax] > 0.0 ? 1.0 : -1.0;
+  // z⁸ det M = Σ P_m z^m, P_{8+k} = (a_k − i b_k) / 2; Q_8² = ± P_16, 2 Q_8 Q_7 = ± P_15, …
+  using Cx = std::complex<double>;
+  Cx P[5], Q[5];  // P[i] = P_{16−i}, Q[i] = Q_{8−i}
+  for (int i = 0; i < 5; ++i) P[i] = 0.5 * sign * Cx(a[8 - i], -b[8 - i]);
+  Q[0] = std::sqrt(P[0]);
+  if (!(std::abs(Q[0]) > 0.0)) return false;
+  for (int i = 1; i < 5; ++i) {
+    Cx sum = P[i];
+    for (int j = 1; j < i; ++j) sum -= Q[j] * Q[i - j];
+    Q[i] = sum / (2.0 * Q[0]);
+  }
+  // q's coefficients: Q_{4+k} = (qa_k − i qb_k) / 2, Q_4 = qa_0
+  Eigen::Matrix<double, 9, 1> x;
+  x[0] = Q[4].real();
+  for (int k = 1; k <= 4; ++k) x[2 * k - 1] = 2.0 * Q[4 - k].real(), x[2 * k] = -2.0 * Q[4 - k].imag();
+  Eigen::Matrix<double, kDetSamples, 1> r;
+  for (int it = 0; it < 4; ++it) {
+    const Eigen::Matrix<double, kDetSamples, 1> qv = basis * x;
+    r = sign * qv.cwiseAbs2() - samples;
+    if (r.cwiseAbs().maxCoeff() <= 1e-12 * big) break;
+    const Basis J = (2.0 * sign * qv).asDiagonal() * basis;
+    x -= J.householderQr().solve(r);
+  }
+  r = sign * (basis * x).cwiseAbs2() - samples;
+  if (!(r.cwiseAbs().maxCoeff() <= 1e-9 * big)) return false;
+  qa[0] = x[0], qb[0] = 0.0;
+  for (int k = 1; k <= 4; ++k) qa[k] = x[2 * k - 1], qb[k] = x[2 * k];
+  return true;
+}
+
 /// θ3' with det M(θ3') = 0 from the determinant: det M(θ) = det M(x3) / (1 + x3²)^12 and det M(x3)
 /// has the factor (1 + x3²)^4 (Raghavan–Roth), so det M(θ) is a trigonometric polynomial of degree
 /// 8, interpolated exactly from 17 equispaced values and solved on the circle (no half-angle
-/// singularity at θ3' = π). `unresolved`: the polynomial cannot tell its roots apart somewhere (|det|
-/// within its rounding of zero over an interval, as in root clusters): the eigenvalues decide.
-int determinant_roots(const Coeffs* C, double* th, bool* dbl, bool* unresolved) {
+/// singularity at θ3' = π). `square`: det M = ± q² (General6R::square_), its roots are q's (by
+/// square_root), all double.
+/// `unresolved`: the polynomial cannot tell its roots apart somewhere (|det| within its rounding of
+/// zero over an interval, as in root clusters): the eigenvalues decide.
+int determinant_roots(const Coeffs* C, bool square, double* th, bool* dbl, bool* unresolved) {
   static const auto grid = [] {
     std::array<double, 2 * kDetSamples> g{};
     for (int j = 0; j < kDetSamples; ++j)
@@ -519,7 +661,15 @@ int determinant_roots(const Coeffs* C, double* th, bool* dbl, bool* unresolved) 
     a[k] = (k == 0 ? 1.0 : 2.0) * sa / kDetSamples, b[k] = 2.0 * sb / kDetSamples;
   }
   // the samples are LU determinants: relative errors up to ~1e-13 of the largest (measured)
-  return poly::trig_real_roots(a, b, 8, th, 1e-6, dbl, unresolved, 1e-12);
+  if (!square) return poly::trig_real_roots(a, b, 8, th, 1e-6, dbl, unresolved, 1e-12);
+  double qa[5], qb[5];
+  if (!square_root(v, a, b, qa, qb)) {
+    *unresolved = true;
+    return 0;
+  }
+  const int n = poly::trig_real_roots(qa, qb, 4, th, 1e-6, nullptr, unresolved, 1e-12);
+  std::fill(dbl, dbl + n, true);
+  return n;
 }
 
 /// The real eigenvalues (imaginary part within 1e-6 (1 + |x|)) of the quadratic M0 + x M1 + x² M2
@@ -664,7 +814,7 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
     int nth;
     if (!eigen) {
       bool unresolved = false;
-      nth = nth_det = determinant_roots(C, th_det, dbl_det, &unresolved);
+      nth = nth_det = determinant_roots(C, square_, th_det, dbl_det, &unresolved);
       if (unresolved) {
         if (probe) ++probe->redone;
         continue;
@@ -693,35 +843,67 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
         roots[nroots] = th[k], roots_c[nroots] = ck, roots_s[nroots] = sk;
         nulls.col(nroots++) = z;
       };
-      Vec12 z[2] = {R.null_vector(rhs[0]), Vec12()};
-      if (!z[0].allFinite()) continue;
-      z[0].normalize();
-      if (!dbl[k] && structure_residual(z[0]) <= 1e-6) {
-        keep(z[0]);
+      Vec12 z[2];
+      const Vec12 single = R.null_vector(rhs[0]).normalized();
+      if (!single.allFinite()) continue;
+      if (!dbl[k] && structure_residual(single) <= 1e-6) {
+        keep(single);
         continue;
       }
       if (!eigen && !dbl[k]) {
         retry = true;
         continue;
       }
-      z[1] = R.null_vector(rhs[1]);
-      if (!z[1].allFinite()) continue;
-      z[1] -= z[1].dot(z[0]) * z[0];
-      z[1].normalize();
-      double best[3] = {0, 0, 0}, size = -1.0;  // the best-scaled of the six relations
+      // two solutions sharing θ3: in the null space's span, the combinations α z0 + z1 (or z0) with
+      // the monomial structure; each of the six relations is a quadratic in α that both solve
+      R.null_space2(z[0], z[1]);
+      if (!z[0].allFinite() || !z[1].allFinite()) {
+        keep(single);
+        continue;
+      }
+      double rel[6][3], size[6];
+      int by_size[6];
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 2; ++j) {
           const int a = 3 * i + j, bb = 3 * (i + 1) + j + 1, c = 3 * i + j + 1, e = 3 * (i + 1) + j;
-          const double q2 = z[0][a] * z[0][bb] - z[0][c] * z[0][e];
-          const double q1 = z[0][a] * z[1][bb] + z[1][a] * z[0][bb] - z[0][c] * z[1][e] - z[1][c] * z[0][e];
-          const double q0 = z[1][a] * z[1][bb] - z[1][c] * z[1][e];
-          const double sz = std::abs(q2) + std::abs(q1) + std::abs(q0);
-          if (sz > size) size = sz, best[0] = q0, best[1] = q1, best[2] = q2;
+          double* q = rel[2 * i + j];
+          q[2] = z[0][a] * z[0][bb] - z[0][c] * z[0][e];
+          q[1] = z[0][a] * z[1][bb] + z[1][a] * z[0][bb] - z[0][c] * z[1][e] - z[1][c] * z[0][e];
+          q[0] = z[1][a] * z[1][bb] - z[1][c] * z[1][e];
+          size[2 * i + j] = std::abs(q[0]) + std::abs(q[1]) + std::abs(q[2]), by_size[2 * i + j] = 2 * i + j;
         }
-      double t[2];  // α/β (β = 1), or β/α = 0 when the quadratic's leading coefficient vanishes
-      const int nt = poly::real_roots(best, 2, t);
-      for (int r = 0; r < nt && nroots < 24; ++r) keep((t[r] * z[0] + z[1]).normalized());
-      if (nt == 0) keep(z[0]);  // not a monomial vector in the span either: the first one alone
+      std::sort(by_size, by_size + 6, [&](int x, int y) { return size[x] > size[y]; });
+      // the candidates (z0, and the relations' roots, the best-scaled relation first), nearest a
+      // monomial vector first: the two nearest distinct ones are kept (Newton decides: near a
+      // double root, as at two close roots of q, none is exact); the rest are not needed once two
+      // are exact
+      Vec12 cand[13];
+      double dist[13];
+      int nc = 0, pick[2], nk = 0;
+      auto add = [&](const Vec12& v) { cand[nc] = v, dist[nc++] = monomial_distance(v); };
+      auto select = [&] {  // whether both picks are exact
+        nk = 0;
+        for (int round = 0; round < 2; ++round) {
+          int best = -1;
+          for (int c = 0; c < nc; ++c)
+            if (dist[c] <= 0.1 && (nk == 0 || std::abs(cand[c].dot(cand[pick[0]])) < 1.0 - 1e-6) &&
+                (best < 0 || dist[c] < dist[best]))
+              best = c;
+          if (best < 0) break;
+          pick[nk++] = best;
+        }
+        return nk == 2 && dist[pick[1]] <= 1e-9;
+      };
+      add(z[0]);  // α = ∞
+      for (int r : by_size) {
+        if (size[r] < 1e-6 * size[by_size[0]]) break;
+        double t[2];
+        const int nt = poly::real_roots(rel[r], 2, t);
+        for (int i = 0; i < nt; ++i) add((t[i] * z[0] + z[1]).normalized());
+        if (select()) break;
+      }
+      for (int i = 0; i < nk && nroots < 24; ++i) keep(cand[pick[i]]);
+      if (nk == 0) keep(single);  // not a monomial vector in the span either: the first one alone
     }
     if (!retry) break;
     if (probe) ++probe->redone;
@@ -730,19 +912,10 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
   double found[16][6];
   int count = 0;
   for (int k = 0; k < nroots; ++k) {
-    const Vec12 m = nulls.col(k);  // m_{3i+j} ∝ x4^i x5^j
-    // x4 = m_{3(i+1)+j} / m_{3i+j} and x5 = m_{3i+j+1} / m_{3i+j} from the pair of largest norm,
-    // as the half angle atan2(numerator, denominator): x = ∞ (θ' = π) is then no special case
-    auto norm2 = [&](int a) { return m[a] * m[a]; };
-    int d4 = 0, d5 = 0;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        if (norm2(3 * i + j + 3) + norm2(3 * i + j) > norm2(d4 + 3) + norm2(d4)) d4 = 3 * i + j;
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 2; ++j)
-        if (norm2(3 * i + j + 1) + norm2(3 * i + j) > norm2(d5 + 1) + norm2(d5)) d5 = 3 * i + j;
-    // cos u = (d² − n²) / (d² + n²), sin u = 2 n d / (d² + n²) for u = 2 atan2(n, d)
-    const double n4 = m[d4 + 3], e4 = m[d4], n5 = m[d5 + 1], e5 = m[d5];
+    // m_{3i+j} ∝ x4^i x5^j: the half angles as atan2(n, e); cos u = (e² − n²) / (e² + n²), sin u =
+    // 2 n e / (e² + n²) for u = 2 atan2(n, e)
+    double n4, e4, n5, e5;
+    half_angle_ratios(nulls.col(k), n4, e4, n5, e5);
     const double r4 = n4 * n4 + e4 * e4, r5 = n5 * n5 + e5 * e5;
     // the angles, and their cosines and sines (fk and J_s then need no trigonometric calls)
     const double u3 = roots[k], c3 = roots_c[k], s3 = roots_s[k];

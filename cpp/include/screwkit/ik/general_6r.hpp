@@ -46,10 +46,14 @@ struct General6RVariant {
 /// half-angle form's factor (1 + x3²)^4 divided out), interpolated from 17 values computed by an LU
 /// that skips M's zero blocks, its real roots isolated on the circle (poly::trig_real_roots); where
 /// it cannot resolve a root cluster (|det| within rounding of zero over an interval) or a root's
-/// null vector is not a monomial vector, the pose is redone by the eigenvalues (Eigenvalues: the
+/// null vector is not a monomial vector, the pose is redone by the eigenvalues. Where every
+/// solution shares θ3 with another (a symmetry, as on the FANUC CRX, Yaskawa HC10 and ROKAE
+/// xMate), det M = ± q² with q of degree 4: q is fitted to the samples and its roots are the double
+/// roots (Eigenvalues: the
 /// 24 × 24 companion matrix of M(x3) = M0 + x3 M1 + x3² M2, x3 = tan(θ3'/2), or its QZ pencil when
-/// M2 is ill-conditioned). m is the null vector of M(θ3) by inverse iteration (two vectors and a
-/// quadratic for two solutions sharing θ3); θ4, θ5 from ratios of m, θ1, θ2 from B X12 = A X45,
+/// M2 is ill-conditioned). m is the null vector of M(θ3) by inverse iteration (for two solutions
+/// sharing θ3: the two-dimensional null space, and the combinations in it that are monomial
+/// vectors, from quadratics); θ4, θ5 from ratios of m, θ1, θ2 from B X12 = A X45,
 /// θ6 from the remaining rotation; each candidate is Newton-polished on fk and kept when fk
 /// matches T to 1e-10 (position relative to the reach, rotation in rad).
 /// The equations above are one grouping of the joints (General6RVariant{false, 0}); special axes
@@ -68,7 +72,8 @@ class General6R {
 
   /// Of the groupings for which the elimination is regular (three fixed probe poses must give back
   /// their angles), the best conditioned: preferably one whose θ3 no two solutions of those poses
-  /// share (their determinant's roots would all be double) and whose solutions are accurate to 1e-9
+  /// share (their determinant's roots would be double), or every solution shares with another (the
+  /// determinant is then a square, solved as such), and whose solutions are accurate to 1e-9
   /// before their Newton polish; of those, on a survey of 16 more poses, the one that misses the
   /// fewest, then redoes the fewest by the eigenvalues (the fastest), then the most accurate. Auto
   /// becomes Eigenvalues if the determinant could not resolve three in four of the poses, else
@@ -96,15 +101,20 @@ class General6R {
   struct Probe {
     bool regular = true;     // the self-check's poses all solved
     bool shared = false;     // two solutions of a pose share θ3
+    bool unpaired = false;   // a solution of a pose shares θ3 with no other
+    bool square = false;     // solved with det M = ± q(θ3)² (every solution paired: see square_)
     int poses = 0, missed = 0;  // poses solved, and those whose generating angles were not found
     int redone = 0;          // poses the determinant could not resolve (redone by the eigenvalues)
     double raw_error = 0.0;  // the largest error of the solutions before their Newton polish
     bool accurate() const noexcept;
   };
-  // fits the grouping's left side
-  void fit(const General6RVariant& variant);
-  // fit, and the self-check (three fixed poses)
+  // fits the grouping's left side; square: see square_
+  void fit(const General6RVariant& variant, bool square = false);
+  // fit, and the self-check (three fixed poses); a grouping whose solutions all pair up in θ3 is
+  // checked again with square_
   Probe setup(const General6RVariant& variant);
+  // the self-check's three poses
+  Probe self_check();
   // solves fk(q), adds to quality; whether q is among the solutions
   bool probe(const double* q, Probe& quality) const;
   // |a − b| of joint j's values: mod 2π, a prismatic joint's in units of the reach
@@ -125,6 +135,11 @@ class General6R {
   Eigen::Matrix<double, 14, 27> left_;  // (1, c3', s3') ⊗ X45' coefficients of the 14 left quantities
   Eigen::Matrix<double, 14, 27> leftK_;  // the same in the monomials of the half-angle tangents x4, x5
   double scale_;                        // the reach: the length unit inside, and of the tolerance
+  // the solutions pair up sharing θ3 (a symmetry of the geometry, as on the FANUC CRX, Yaskawa HC10
+  // and ROKAE xMate: pairs share the last two joints), so det M = ± q² with q a trigonometric
+  // polynomial of degree 4: q's roots, double roots of det M, are the roots of (det M)′ where det M
+  // vanishes
+  bool square_ = false;
   General6RMethod method_;
 };
 
