@@ -91,7 +91,7 @@ def test_paired_solutions_by_the_square_determinant(name):
     """On these arms every solution has a partner with the same last two joints (a symmetry of the
     geometry); the default solver eliminates so that its root is such a joint, where det M is a
     perfect square. Over 3 000 poses its solution sets hold those of the eigenvalue method with
-    another joint eliminated (root joint 2, where the partners differ) and are as large in all but
+    another joint eliminated (root joint 1, 0-based, where the partners differ) and are as large in all but
     a few (where the other misses some at near-singular clusters: e.g. 4 of 12 exact rows, pose
     1487 of the HC10's); every row reproduces the pose, and its partner is a row too."""
     chain = arm(name)

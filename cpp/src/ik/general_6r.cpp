@@ -291,7 +291,7 @@ void General6R::fit(const General6RVariant& variant, bool square) {
 General6R::Probe General6R::setup(const General6RVariant& variant) {
   fit(variant);
   Probe quality = self_check();
-  if (quality.regular && quality.shared && !quality.unpaired) {
+  if (quality.regular && quality.shared) {  // (the pass above may have lost a partner)
     square_ = true;
     Probe as_square = self_check();
     if (as_square.regular && !as_square.unpaired) quality = as_square, quality.square = true;
@@ -384,7 +384,6 @@ struct PivotOrder {
 struct Reduced {
   double g0[6][9], g3[6][9];  // [Ca | Cb Cc] and [Cc | Ca Cb]: pivot rows become [U | T]
   double S[6][6];             // the reduced equations: U above the diagonal, L's multipliers below
-  double S0[6][6];            // the reduced equations before their LU
   double inv0[3], inv3[3], invS[6];  // the pivots' reciprocals (a zero pivot taken as 1e-30)
   PivotOrder order;
   double det;
@@ -435,7 +434,6 @@ struct Reduced {
     double d = eliminate3(g0, order.r0, order.sign, inv0) * eliminate3(g3, order.r3, order.sign, inv3);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 6; ++j) S[i][j] = g0[r0[i + 3]][j + 3], S[i + 3][j] = g3[r3[i + 3]][j + 3];
-    std::copy(&S[0][0], &S[0][0] + 36, &S0[0][0]);
 #pragma GCC unroll 6
     for (int k = 0; k < 6; ++k) {
       pivot(S, order.rS, k, order.sign);
@@ -478,8 +476,9 @@ struct Reduced {
   /// column-pivoted QR of Sᵀ); its complement: the two largest remainders of the unit vectors.
   void null_space2(Vec12& z0, Vec12& z1) const {
     using Vec6 = Eigen::Matrix<double, 6, 1>;
-    Vec6 rows[6], basis[6];
-    for (int i = 0; i < 6; ++i) rows[i] = Eigen::Map<const Vec6>(S0[i]);
+    Vec6 rows[6], basis[6];  // S's rows (the pivot rows' right parts, which S's LU leaves alone)
+    for (int i = 0; i < 3; ++i)
+      rows[i] = Eigen::Map<const Vec6>(g0[order.r0[i + 3]] + 3), rows[i + 3] = Eigen::Map<const Vec6>(g3[order.r3[i + 3]] + 3);
     auto extend = [&](Vec6* pool, int n, int& nb) {  // the largest remainder of the pool, into the basis
       int best = 0;
       for (int i = 1; i < n; ++i)
@@ -617,7 +616,7 @@ bool square_root(const double* v, const double* a, const double* b, double* qa, 
   x[0] = Q[4].real();
   for (int k = 1; k <= 4; ++k) x[2 * k - 1] = 2.0 * Q[4 - k].real(), x[2 * k] = -2.0 * Q[4 - k].imag();
   Eigen::Matrix<double, kDetSamples, 1> r;
-  for (int it = 0; it < 4; ++it) {
+  for (int it = 0; it < 6; ++it) {
     const Eigen::Matrix<double, kDetSamples, 1> qv = basis * x;
     r = sign * qv.cwiseAbs2() - samples;
     if (r.cwiseAbs().maxCoeff() <= 1e-12 * big) break;
@@ -796,12 +795,13 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
   }
 
   // θ3' with det M(θ3') = 0 (M = lift(C), 12 × 12: the equations and the same times x4), and m as
-  // the null vector of M(θ3'): inverse iteration on the reduced equations (two fixed right-hand
-  // sides). A null space of dimension two (two solutions sharing θ3, a double root of the
+  // the null vector of M(θ3'): inverse iteration on the reduced equations (a fixed right-hand
+  // side). A null space of dimension two (two solutions sharing θ3, a double root of the
   // determinant) shows as a vector without the monomial structure; the two solutions' vectors are
-  // then the combinations α z0 + β z1 that have it: a quadratic in α : β. A simple root of the
-  // determinant whose vector lacks the structure is inaccurate: the eigenvalues decide then.
-  static constexpr double rhs[2][6] = {{0.3, 0.62, 0.94, 1.26, 1.58, 1.9}, {1.7, -1.1, 0.45, 1.3, -0.8, 0.95}};
+  // then the combinations α z0 + z1 of that space that have it (Reduced::null_space2, quadratics in
+  // α). A simple root of the determinant whose vector lacks the structure is inaccurate: the
+  // eigenvalues decide then.
+  static constexpr double rhs[6] = {0.3, 0.62, 0.94, 1.26, 1.58, 1.9};
   int nroots = 0;
   double roots[24], roots_c[24], roots_s[24];  // θ3' and its cosine and sine
   Eigen::Matrix<double, 12, 24> nulls;
@@ -844,21 +844,26 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
         nulls.col(nroots++) = z;
       };
       Vec12 z[2];
-      const Vec12 single = R.null_vector(rhs[0]).normalized();
-      if (!single.allFinite()) continue;
-      if (!dbl[k] && structure_residual(single) <= 1e-6) {
-        keep(single);
-        continue;
-      }
-      if (!eigen && !dbl[k]) {
-        retry = true;
-        continue;
+      auto single = [&] { return R.null_vector(rhs).normalized(); };  // (for a double root: a fallback)
+      // the eigenvalues where det M is a square: each double root is two eigenvalues split by
+      // rounding (or more, where q has a double root too), each taken as simple and as double
+      const bool both = eigen && square_;
+      if (!dbl[k] || both) {
+        const Vec12 z0 = single();
+        if (!z0.allFinite()) continue;
+        if (structure_residual(z0) <= 1e-6) {
+          keep(z0);
+          if (!both) continue;
+        } else if (!eigen) {
+          retry = true;
+          continue;
+        }
       }
       // two solutions sharing θ3: in the null space's span, the combinations α z0 + z1 (or z0) with
       // the monomial structure; each of the six relations is a quadratic in α that both solve
       R.null_space2(z[0], z[1]);
       if (!z[0].allFinite() || !z[1].allFinite()) {
-        keep(single);
+        if (single().allFinite()) keep(single());
         continue;
       }
       double rel[6][3], size[6];
@@ -903,7 +908,7 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
         if (select()) break;
       }
       for (int i = 0; i < nk && nroots < 24; ++i) keep(cand[pick[i]]);
-      if (nk == 0) keep(single);  // not a monomial vector in the span either: the first one alone
+      if (nk == 0 && single().allFinite()) keep(single());  // no monomial vector in the span: the inverse iteration's
     }
     if (!retry) break;
     if (probe) ++probe->redone;

@@ -46,16 +46,15 @@ struct General6RVariant {
 /// half-angle form's factor (1 + x3²)^4 divided out), interpolated from 17 values computed by an LU
 /// that skips M's zero blocks, its real roots isolated on the circle (poly::trig_real_roots); where
 /// it cannot resolve a root cluster (|det| within rounding of zero over an interval) or a root's
-/// null vector is not a monomial vector, the pose is redone by the eigenvalues. Where every
-/// solution shares θ3 with another (a symmetry, as on the FANUC CRX, Yaskawa HC10 and ROKAE
-/// xMate), det M = ± q² with q of degree 4: q is fitted to the samples and its roots are the double
-/// roots (Eigenvalues: the
+/// null vector is not a monomial vector, the pose is redone by the eigenvalues (Eigenvalues: the
 /// 24 × 24 companion matrix of M(x3) = M0 + x3 M1 + x3² M2, x3 = tan(θ3'/2), or its QZ pencil when
-/// M2 is ill-conditioned). m is the null vector of M(θ3) by inverse iteration (for two solutions
-/// sharing θ3: the two-dimensional null space, and the combinations in it that are monomial
-/// vectors, from quadratics); θ4, θ5 from ratios of m, θ1, θ2 from B X12 = A X45,
-/// θ6 from the remaining rotation; each candidate is Newton-polished on fk and kept when fk
-/// matches T to 1e-10 (position relative to the reach, rotation in rad).
+/// M2 is ill-conditioned). Where every solution shares θ3 with another (a symmetry, as on the
+/// FANUC CRX, Yaskawa HC10 and ROKAE xMate), det M = ± q² with q of degree 4: q is fitted to the
+/// samples and its roots are the double roots. m is the null vector of M(θ3) by inverse
+/// iteration (for two solutions sharing θ3: the two-dimensional null space, and the combinations
+/// in it that are monomial vectors, from quadratics); θ4, θ5 from ratios of m, θ1, θ2 from
+/// B X12 = A X45, θ6 from the remaining rotation; each candidate is Newton-polished on fk and kept
+/// when fk matches T to 1e-10 (position relative to the reach, rotation in rad).
 /// The equations above are one grouping of the joints (General6RVariant{false, 0}); special axes
 /// (intersecting, parallel: a_i = 0, α_i = 0 or π) can make it degenerate (B loses rank, det M
 /// vanishes identically), and another grouping then is regular: the loop started at joint 5 or 6,
@@ -137,8 +136,7 @@ class General6R {
   double scale_;                        // the reach: the length unit inside, and of the tolerance
   // the solutions pair up sharing θ3 (a symmetry of the geometry, as on the FANUC CRX, Yaskawa HC10
   // and ROKAE xMate: pairs share the last two joints), so det M = ± q² with q a trigonometric
-  // polynomial of degree 4: q's roots, double roots of det M, are the roots of (det M)′ where det M
-  // vanishes
+  // polynomial of degree 4, fitted to det M's samples: q's roots are det M's, all double
   bool square_ = false;
   General6RMethod method_;
 };
