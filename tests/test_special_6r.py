@@ -116,6 +116,25 @@ def test_paired_solutions_by_the_square_determinant(name):
     assert more <= 3
 
 
+@pytest.mark.parametrize("name", ["fanuc_crx10ia", "yaskawa_hc10", "rokae_xmate_cr7"])
+def test_paired_arms_at_special_joint_values(name):
+    """One joint at 0, +-pi/2 or pi (clusters of double roots, where a root's eigenvalues give more
+    candidates than there is room for: this once overran a buffer and crashed): every row
+    reproduces the pose. (Not yet complete there: README, "What remains".)"""
+    chain = arm(name)
+    reach = _reach(chain)
+    rng = np.random.default_rng(31)
+    for j in range(6):
+        for v in (0.0, np.pi / 2, np.pi, -np.pi / 2):
+            Q = rng.uniform(-np.pi, np.pi, (40, 6))
+            Q[:, j] = v
+            for q in Q:
+                T = chain.fk(q)
+                S = ik.solve(chain, T, limits=False)
+                for s in S:
+                    assert _pose_error(chain, s, T, reach) <= 2e-10, (j, v, q)
+
+
 def _newton_multistart(chain, T, rng, starts=150, iters=40):
     """Solutions found by damped Newton on fk from random starts (independent of any elimination)."""
     found = []

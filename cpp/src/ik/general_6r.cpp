@@ -839,7 +839,8 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
       const double ck = prismatic_ >= 0 ? th[k] : std::cos(th[k]), sk = prismatic_ >= 0 ? th[k] * th[k] : std::sin(th[k]);
       const Reduced R(C, ck, sk, order);
       order = R.order;
-      auto keep = [&](const Vec12& z) {
+      auto keep = [&](const Vec12& z) {  // (a root may give several: each is kept while there is room)
+        if (nroots == 24) return;
         roots[nroots] = th[k], roots_c[nroots] = ck, roots_s[nroots] = sk;
         nulls.col(nroots++) = z;
       };
@@ -907,7 +908,7 @@ int General6R::solve_impl(const Mat4& T, double* out, int capacity, Probe* probe
         for (int i = 0; i < nt; ++i) add((t[i] * z[0] + z[1]).normalized());
         if (select()) break;
       }
-      for (int i = 0; i < nk && nroots < 24; ++i) keep(cand[pick[i]]);
+      for (int i = 0; i < nk; ++i) keep(cand[pick[i]]);
       if (nk == 0 && single().allFinite()) keep(single());  // no monomial vector in the span: the inverse iteration's
     }
     if (!retry) break;
